@@ -1,37 +1,36 @@
 """Linear solvers for the pressure Poisson equation (the hot spot of a semi-implicit step).
 
 Both are conjugate gradients (the PPE matrix is symmetric positive definite, see ``kernels/ppe.py``), warm
-started from the last pressure:
+started from the last pressure, with every iteration in numba:
 
-* ``cg_jacobi``: diagonal preconditioner, no set-up cost;
-* ``cg_amg``: a pyamg smoothed-aggregation hierarchy used as preconditioner and *reused* for several steps
-  (the matrix changes little from one step to the next; the hierarchy is rebuilt when its age reaches
-  ``amg_reuse_steps``, when the unknowns change, or when CG needs more iterations than it did fresh).
+* ``cg_jacobi``: diagonal preconditioner, no set-up cost (``kernels/pcg.py``);
+* ``cg_amg``: a smoothed-aggregation V-cycle (``kernels/amg.py``) on a hierarchy built by pyamg and *reused*
+  for several steps (the matrix changes little from one step to the next; the fine level always smooths with
+  the step's own matrix).
 
 The default ``auto`` picks by size, from measurements: on the Koshizuka & Oka dam break (3 200 fluid particles,
 4 840 unknowns, mid-run) a whole step took 29 ms with numba Jacobi-CG (121 iterations, 14 ms in the solve)
-against 45 ms with a reused pyamg hierarchy (17 iterations, 30 ms in the solve, BLAS limited to one thread; with
-OpenBLAS free to spawn threads it was 250 ms, its spinning threads starving numba's).  On the 1 m x 2 m dam
-break at d0 = 0.01 m (20 000 fluid particles, 25 416 unknowns, t = 0.15 s, machine shared with other jobs) the
-solve took 148 ms/step with AMG (20 iterations) against 310 ms/step with Jacobi (302 iterations).
+against 45 ms with a reused pyamg hierarchy driven by scipy's CG.  The numba V-cycle replaced that scipy/pyamg
+loop: on the PPE matrix of the 1 m x 2 m dam break at d0 = 0.01 m (25 416 unknowns, t = 0.054 s, one thread,
+the other core busy) one solve to 1e-7 took 29 ms (14 iterations) against 51 ms for pyamg's own V-cycle
+under scipy's CG (11 iterations) and ~300 ms for Jacobi-CG (300 iterations).
 """
 
 from __future__ import annotations
 
 import numpy as np
 import scipy.sparse as sp
-import scipy.sparse.linalg as spla
 from threadpoolctl import threadpool_limits
 
+from .kernels import amg
 from .kernels.pcg import pcg_jacobi
 
 
-class _Counter:
-    def __init__(self):
-        self.n = 0
-
-    def __call__(self, _xk):
-        self.n += 1
+def unsigned(A: sp.csr_matrix):
+    """(indptr, indices, data) of a CSR matrix with uint32 views of its int32 index arrays (no copy): numba
+    skips the negative-index wrap-around test for unsigned indices, which halves the time of a sparse
+    matrix-vector product (see ``kernels/neighbours.build_list``)."""
+    return A.indptr.view(np.uint32), A.indices.view(np.uint32), A.data
 
 
 class CGJacobi:
@@ -47,15 +46,25 @@ class CGJacobi:
     def invalidate(self) -> None:
         pass
 
+    def permute(self, order: np.ndarray) -> None:
+        pass
+
     def solve(self, A: sp.csr_matrix, b: np.ndarray, x0: np.ndarray) -> tuple[np.ndarray, int]:
         x = np.ascontiguousarray(x0, dtype=np.float64)
-        it, res = pcg_jacobi(A.indptr, A.indices, A.data, b, x,
-                             self.tol, self.maxiter)
+        it, res = pcg_jacobi(*unsigned(A), b, x, self.tol, self.maxiter)
         self.last_iterations = it
         return x, (0 if res <= self.tol else it)
 
 
 class CGAMG:
+    """CG preconditioned by a smoothed-aggregation V-cycle, all iterations in numba (``kernels/amg.py``).
+
+    pyamg builds the hierarchy (``improve_candidates=None``: on the d0 = 0.01 m dam-break matrix it gave the
+    same iteration count as pyamg's default at 70 % of the set-up time); the hierarchy is reused for
+    ``amg_reuse_steps`` steps, survives the periodic re-sorting of the particles (the first prolongator's rows
+    are permuted with them) and is rebuilt early when the unknowns change or CG needs more than twice the
+    iterations it needed fresh."""
+
     name = "cg_amg"
 
     def __init__(self, tol: float, reuse_steps: int, maxiter: int = 2000):
@@ -64,40 +73,54 @@ class CGAMG:
         self.tol = tol
         self.reuse = reuse_steps
         self.maxiter = maxiter
-        self._ml = None
-        self._M = None
+        self._levels = None  # [(A, P, R)] of the last set-up, scipy matrices
+        self._flat = None
         self._age = 0
         self._fresh_iters = None
         self.last_iterations = 0
         self.setups = 0
 
     def invalidate(self) -> None:
-        self._ml = None
+        self._levels = self._flat = None
+
+    def permute(self, order: np.ndarray) -> None:
+        """The unknowns were renumbered, new i = old order[i]: keep the hierarchy, permute P_0's rows."""
+        if self._levels is None or len(order) != self._levels[0][0].shape[0]:
+            self.invalidate()
+            return
+        A0, P0, R0 = self._levels[0]
+        P0 = P0.tocsr()[order]
+        self._levels[0] = (A0, P0, P0.T.tocsr())
+        with threadpool_limits(1, user_api="blas"):
+            self._flat = amg.flatten(self._levels, cinv=self._flat[-1])
 
     def _setup(self, A):
         import pyamg
 
         with threadpool_limits(1, user_api="blas"):
-            self._ml = pyamg.smoothed_aggregation_solver(A, symmetry="symmetric", max_coarse=500)
-        self._M = self._ml.aspreconditioner(cycle="V")
+            ml = pyamg.smoothed_aggregation_solver(A.copy(), symmetry="symmetric", max_coarse=500,
+                                                   improve_candidates=None)
+            if len(ml.levels) < 2:  # too small to coarsen at max_coarse = 500: coarsen further
+                ml = pyamg.smoothed_aggregation_solver(A.copy(), symmetry="symmetric", max_coarse=10,
+                                                       improve_candidates=None)
+            self._levels = [(lv.A, getattr(lv, "P", None), getattr(lv, "R", None)) for lv in ml.levels]
+            self._flat = amg.flatten(self._levels)  # the coarse pseudo-inverse: LAPACK, one thread too
         self._age = 0
         self._fresh_iters = None
         self.setups += 1
 
     def solve(self, A: sp.csr_matrix, b: np.ndarray, x0: np.ndarray) -> tuple[np.ndarray, int]:
-        if (self._ml is None or self._age >= self.reuse or self._ml.levels[0].A.shape != A.shape):
+        if self._flat is None or self._age >= self.reuse or self._levels[0][0].shape != A.shape:
             self._setup(A)
-        cnt = _Counter()
-        with threadpool_limits(1, user_api="blas"):  # spinning BLAS threads would starve numba's
-            x, info = spla.cg(A, b, x0=x0, rtol=self.tol, atol=0.0, maxiter=self.maxiter, M=self._M,
-                              callback=cnt)
+        x = np.ascontiguousarray(x0, dtype=np.float64)
+        it, res = amg.pcg_amg(*unsigned(A), b, x, self.tol, self.maxiter, *self._flat)
         self._age += 1
         if self._fresh_iters is None:
-            self._fresh_iters = max(cnt.n, 1)
-        elif cnt.n > 2 * self._fresh_iters + 5:
-            self._ml = None  # the old hierarchy no longer fits: rebuild next step
-        self.last_iterations = cnt.n
-        return x, info
+            self._fresh_iters = max(it, 1)
+        elif it > 2 * self._fresh_iters + 5:
+            self.invalidate()  # the old hierarchy no longer fits: rebuild next step
+        self.last_iterations = it
+        return x, (0 if res <= self.tol else it)
 
 
 AUTO_AMG_UNKNOWNS = 10_000

@@ -222,7 +222,7 @@ class MPSModel:
                                 m + np.argsort(cell[m:], kind="stable")])
         P.permute(order)
         self.n_now = self.n_now[order]
-        self.solver.invalidate()
+        self.solver.permute(order[:m])
 
     def _dt(self) -> float:
         P = self.particles

@@ -36,8 +36,8 @@ def counting_sort(cell, ncell):
         count[cell[i] + 1] += 1
     for c in range(ncell):
         count[c + 1] += count[c]
-    start = count.copy()
-    order = np.empty(n, np.int64)
+    start = count.astype(np.uint32)  # unsigned: see build_list
+    order = np.empty(n, np.uint32)
     fill = count[:-1].copy()
     for i in range(n):
         c = cell[i]
@@ -52,6 +52,10 @@ def build_list(x, z, cell, order, cell_start, ncx, ncz, r_list):
 
     ``order``/``cell_start`` come from :func:`counting_sort` of ``cell``; the particle arrays themselves are
     re-sorted by cell only now and then (memory locality), so the list is valid for any order.
+
+    ``ptr`` and ``nbr`` are uint32: numba adds a negative-index wrap-around test to every access through a
+    signed index and skips it for unsigned ones, which made the pair loops of every kernel ~2x slower (measured
+    on a sparse matrix-vector product of the d0 = 0.01 m dam break: 0.69 ms signed, 0.33 ms unsigned).
     """
     n = x.shape[0]
     r2 = r_list * r_list
@@ -79,8 +83,11 @@ def build_list(x, z, cell, order, cell_start, ncx, ncz, r_list):
                     if ddx * ddx + ddz * ddz < r2:
                         k += 1
         cnt[i + 1] = k
-    ptr = np.cumsum(cnt)
-    nbr = np.empty(ptr[n], np.int64)
+    tot = np.cumsum(cnt)
+    if tot[n] >= 2**32:
+        raise ValueError("neighbour list too long for uint32 indices")
+    ptr = tot.astype(np.uint32)
+    nbr = np.empty(tot[n], np.uint32)
     for i in nb.prange(n):
         c = cell[i]
         cx = c % ncx

@@ -77,3 +77,20 @@ def gradient_standard(x, z, p, p_hat, kind, re, dim_over_n0):
 
 def gradient_antisymmetric(x, z, p, p_hat, kind, re, dim_over_n0):
     return _grad(x, z, p[None, :] + p[:, None], kind, re, dim_over_n0)
+
+
+def gauss_seidel_rows(A, x, b, rows):
+    """Twin of kernels.amg.gauss_seidel: x_i <- (b_i - sum_{j != i} a_ij x_j) / a_ii for i in ``rows``, in that
+    order (A dense), returning a new x."""
+    x = np.array(x, dtype=float)
+    for i in rows:
+        x[i] = (b[i] - A[i] @ x + A[i, i] * x[i]) / A[i, i]
+    return x
+
+
+def block_sweep_order(n, nblock, forward=True):
+    """The row order of kernels.amg.gauss_seidel with ``nblock`` blocks: even blocks, then odd blocks (each
+    forwards); backward is the exact reverse."""
+    blocks = [np.arange(k * n // nblock, (k + 1) * n // nblock) for k in range(nblock)]
+    rows = np.concatenate([blocks[k] for k in range(0, nblock, 2)] + [blocks[k] for k in range(1, nblock, 2)])
+    return rows if forward else rows[::-1]

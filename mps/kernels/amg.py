@@ -1,0 +1,295 @@
+"""AMG-preconditioned conjugate gradients for the PPE, in numba (no Python between iterations).
+
+The hierarchy (prolongators P_l, restrictors R_l = P_l^T and coarse operators A_{l+1} = R_l A_l P_l) comes from
+pyamg's smoothed aggregation (``mps/linsolve.py`` builds it, :func:`flatten` lays it out in flat arrays);
+everything that runs per iteration is here.  One preconditioner application z = M r is a V-cycle from z = 0:
+
+    level l < L-1:  z_l = S_l(0; b_l)                    (pre-smoothing: one forward Gauss-Seidel sweep)
+                    b_{l+1} = R_l (b_l - A_l z_l)        (restricted residual)
+    level L-1:      z_{L-1} = A_{L-1}^+ b_{L-1}           (dense pseudo-inverse, a few hundred unknowns at most)
+    level l < L-1:  z_l += P_l z_{l+1};  z_l = S_l^T(z_l; b_l)    (post-smoothing: the backward sweep)
+
+Level 0 is the *current* PPE matrix (the step's A); the coarser levels come from the last set-up.  So one
+hierarchy can serve many steps while the fine-level smoothing and the CG residuals always use the true matrix.
+Forward pre- and backward post-smoothing make M symmetric positive definite, as CG needs.
+
+The Gauss-Seidel sweep runs on two threads without changing its result: the rows are cut into an even number
+of contiguous blocks no narrower than the matrix bandwidth (particles are sorted by cell, so a block is a
+horizontal band of the flow and a row only couples to its own and the adjacent blocks); the even blocks are
+swept at once, then the odd ones.  Blocks of one phase never touch each other's unknowns, so this is an
+ordinary Gauss-Seidel sweep in a fixed row order, the same bits for any NUMBA_NUM_THREADS; with one block it is
+exactly pyamg's ``gauss_seidel`` (tested).  Dot products are summed over fixed blocks for the same reason.
+
+CG (as in ``kernels/pcg.py``): r0 = b - A x0, z = M r, p = z;  alpha = (r.z)/(p.Ap), x += alpha p,
+r -= alpha Ap, z = M r, beta = (r.z)_new/(r.z), p = z + beta p, until |r| <= tol |b|.
+"""
+
+from __future__ import annotations
+
+import numba as nb
+import numpy as np
+
+DOT_BLOCKS = 8  # partial sums of the dot products (fixed: results must not depend on the thread count)
+MAX_SMOOTHER_BLOCKS = 8
+
+# columns of the level table ``lev`` (one row per level and a closing row)
+N, VOFF, APTR, ANZ, PPTR, PNZ, RPTR, RNZ = range(8)
+
+
+@nb.njit(cache=True, parallel=True)
+def spmv(indptr, indices, data, x, out):
+    """out = A x (CSR), rows in parallel (each row summed by one thread: deterministic)."""
+    n = indptr.shape[0] - 1
+    for i in nb.prange(n):
+        s = 0.0
+        for q in range(indptr[i], indptr[i + 1]):
+            s += data[q] * x[indices[q]]
+        out[i] = s
+
+
+@nb.njit(cache=True, parallel=True)
+def dot(a, b):
+    """sum_i a_i b_i, summed per fixed block, then over the blocks in order."""
+    n = a.shape[0]
+    part = np.zeros(DOT_BLOCKS)
+    for k in nb.prange(DOT_BLOCKS):
+        s = 0.0
+        for i in range(k * n // DOT_BLOCKS, (k + 1) * n // DOT_BLOCKS):
+            s += a[i] * b[i]
+        part[k] = s
+    s = 0.0
+    for k in range(DOT_BLOCKS):
+        s += part[k]
+    return s
+
+
+@nb.njit(cache=True)
+def _gs_rows(indptr, indices, data, x, b, lo, hi, forward):
+    """x_i <- (b_i - sum_{j != i} a_ij x_j) / a_ii for rows lo..hi-1 in order (diagonal stored first)."""
+    for s in range(hi - lo):
+        i = lo + s if forward else hi - 1 - s
+        acc = b[i]
+        for q in range(indptr[i] + np.uint32(1), indptr[i + 1]):  # unsigned q: no wrap-around tests
+            acc -= data[q] * x[indices[q]]
+        x[i] = acc / data[indptr[i]]
+
+
+@nb.njit(cache=True, parallel=True)
+def gauss_seidel(indptr, indices, data, x, b, forward, nblock):
+    """One Gauss-Seidel sweep in place over ``nblock`` row blocks in two phases (module docstring); backward
+    sweeps the odd blocks first and each block backwards, the transpose of the forward sweep.  nblock = 1 is
+    the plain sweep.  Needs block size >= bandwidth (:func:`smoother_blocks`) and the diagonal first."""
+    n = x.shape[0]
+    if nblock <= 1:
+        _gs_rows(indptr, indices, data, x, b, 0, n, forward)
+        return
+    nhalf = (nblock + 1) // 2
+    for phase in range(2):
+        parity = phase if forward else 1 - phase
+        for h in nb.prange(nhalf):
+            k = 2 * h + parity
+            if k < nblock:
+                _gs_rows(indptr, indices, data, x, b, k * n // nblock, (k + 1) * n // nblock, forward)
+
+
+@nb.njit(cache=True)
+def bandwidth(indptr, indices):
+    """max |i - j| over the stored entries a_ij."""
+    bw = 0
+    for i in range(indptr.shape[0] - 1):
+        for q in range(indptr[i], indptr[i + 1]):
+            d = abs(indices[q] - i)
+            if d > bw:
+                bw = d
+    return bw
+
+
+@nb.njit(cache=True)
+def smoother_blocks(n, bw, max_blocks):
+    """The largest even block count <= max_blocks whose blocks (n // nblock rows) are at least the bandwidth
+    bw wide; 1 (the serial sweep) if there is none."""
+    k = min(max_blocks, n // max(bw, 1))
+    k -= k % 2
+    return k if k >= 2 else 1
+
+
+@nb.njit(cache=True)
+def diagonal_first(indptr, indices, data):
+    """Move each row's diagonal entry to the front of its row, in place (where the smoother reads it)."""
+    for i in range(indptr.shape[0] - 1):
+        q0 = indptr[i]
+        found = False
+        for q in range(q0, indptr[i + 1]):
+            if indices[q] == i:
+                indices[q], indices[q0] = indices[q0], indices[q]
+                data[q], data[q0] = data[q0], data[q]
+                found = True
+                break
+        if not found:
+            raise ValueError("AMG level matrix has a row without a diagonal entry")
+
+
+@nb.njit(cache=True)
+def _level(l, a0p, a0i, a0d, z, r, lev, aptr, aidx, adat, xs, bs):
+    n = lev[l, N]
+    if l == 0:
+        return a0p[0:n + 1], a0i[0:a0i.shape[0]], a0d[0:a0d.shape[0]], z[0:n], r[0:n]
+    v = lev[l, VOFF]
+    return (aptr[lev[l, APTR]:lev[l, APTR] + n + 1], aidx[lev[l, ANZ]:lev[l + 1, ANZ]],
+            adat[lev[l, ANZ]:lev[l + 1, ANZ]], xs[v:v + n], bs[v:v + n])
+
+
+@nb.njit(cache=True)
+def vcycle(a0p, a0i, a0d, nblock0, r, z, lev, nblk, aptr, aidx, adat, pptr, pidx, pdat, rptr, ridx, rdat,
+           cinv, xs, bs, res):
+    """z = M r, one V-cycle from zero (module docstring).  Level 0 is (a0p, a0i, a0d), swept in ``nblock0``
+    blocks; level l >= 1 and the transfer operators are slices of the flat arrays located by ``lev``, swept in
+    nblk[l] blocks; ``xs``, ``bs``, ``res`` are work vectors of all levels (offsets lev[l, VOFF])."""
+    nlev = lev.shape[0] - 1  # the last row of ``lev`` only closes the ranges of the coarsest level
+    for i in range(z.shape[0]):
+        z[i] = 0.0
+    for l in range(nlev - 1):  # down
+        ip, ix, dv, x, b = _level(l, a0p, a0i, a0d, z, r, lev, aptr, aidx, adat, xs, bs)
+        n = lev[l, N]
+        for i in range(n):
+            x[i] = 0.0
+        gauss_seidel(ip, ix, dv, x, b, True, nblock0 if l == 0 else nblk[l])
+        v = lev[l, VOFF]
+        rl = res[v:v + n]
+        spmv(ip, ix, dv, x, rl)
+        for i in range(n):
+            rl[i] = b[i] - rl[i]
+        nc = lev[l + 1, N]
+        vc = lev[l + 1, VOFF]
+        spmv(rptr[lev[l, RPTR]:lev[l, RPTR] + nc + 1], ridx[lev[l, RNZ]:lev[l + 1, RNZ]],
+             rdat[lev[l, RNZ]:lev[l + 1, RNZ]], rl, bs[vc:vc + nc])
+    l = nlev - 1  # coarsest: dense pseudo-inverse
+    n = lev[l, N]
+    v = lev[l, VOFF]
+    for i in range(n):
+        s = 0.0
+        for j in range(n):
+            s += cinv[i * n + j] * bs[v + j]
+        xs[v + i] = s
+    for l in range(nlev - 2, -1, -1):  # up
+        ip, ix, dv, x, b = _level(l, a0p, a0i, a0d, z, r, lev, aptr, aidx, adat, xs, bs)
+        n = lev[l, N]
+        v = lev[l, VOFF]
+        nc = lev[l + 1, N]
+        vc = lev[l + 1, VOFF]
+        corr = res[v:v + n]
+        spmv(pptr[lev[l, PPTR]:lev[l, PPTR] + n + 1], pidx[lev[l, PNZ]:lev[l + 1, PNZ]],
+             pdat[lev[l, PNZ]:lev[l + 1, PNZ]], xs[vc:vc + nc], corr)
+        for i in range(n):
+            x[i] += corr[i]
+        gauss_seidel(ip, ix, dv, x, b, False, nblock0 if l == 0 else nblk[l])
+
+
+@nb.njit(cache=True)
+def pcg_amg(a0p, a0i, a0d, b, x, tol, maxiter, lev, nblk, aptr, aidx, adat, pptr, pidx, pdat, rptr, ridx, rdat,
+            cinv):
+    """AMG-preconditioned CG on the level-0 matrix (diagonal first in each row), x (warm start) updated in
+    place; returns (iterations, relative residual |b - A x| / |b|)."""
+    n = b.shape[0]
+    tot = lev[lev.shape[0] - 1, VOFF]  # all levels' unknowns
+    xs = np.zeros(tot)
+    bs = np.zeros(tot)
+    res = np.zeros(tot)
+    nblock0 = smoother_blocks(n, bandwidth(a0p, a0i), MAX_SMOOTHER_BLOCKS)
+    r = np.empty(n)
+    ap = np.empty(n)
+    z = np.empty(n)
+    spmv(a0p, a0i, a0d, x, ap)
+    for i in range(n):
+        r[i] = b[i] - ap[i]
+    bnorm = np.sqrt(dot(b, b))
+    if bnorm == 0.0:
+        for i in range(n):
+            x[i] = 0.0
+        return 0, 0.0
+    res_rel = np.sqrt(dot(r, r)) / bnorm
+    if res_rel <= tol:
+        return 0, res_rel
+    vcycle(a0p, a0i, a0d, nblock0, r, z, lev, nblk, aptr, aidx, adat, pptr, pidx, pdat, rptr, ridx, rdat, cinv,
+           xs, bs, res)
+    p = z.copy()
+    rz = dot(r, z)
+    it = 0
+    while it < maxiter:
+        spmv(a0p, a0i, a0d, p, ap)
+        alpha = rz / dot(p, ap)
+        for i in range(n):
+            x[i] += alpha * p[i]
+            r[i] -= alpha * ap[i]
+        res_rel = np.sqrt(dot(r, r)) / bnorm
+        it += 1
+        if res_rel <= tol:
+            break
+        vcycle(a0p, a0i, a0d, nblock0, r, z, lev, nblk, aptr, aidx, adat, pptr, pidx, pdat, rptr, ridx, rdat,
+               cinv, xs, bs, res)
+        rz_new = dot(r, z)
+        beta = rz_new / rz
+        rz = rz_new
+        for i in range(n):
+            p[i] = z[i] + beta * p[i]
+    return it, res_rel
+
+
+def flatten(levels, cinv=None):
+    """Flat arrays of a hierarchy given as [(A_l, P_l, R_l)] (scipy sparse; P, R unused on the coarsest level):
+    (lev, nblk, aptr, aidx, adat, pptr, pidx, pdat, rptr, ridx, rdat, cinv).  ``lev`` has one row per level and
+    a closing row (its VOFF is the number of unknowns of all levels); ``nblk`` the smoother blocks per level;
+    level matrices get their diagonal first.  Level 0's A is not stored (the solve passes the step's matrix);
+    cinv is the row-major pseudo-inverse of the coarsest A (pass the previous one to skip recomputing it when
+    only level 0 was renumbered)."""
+    import scipy.sparse as sp
+
+    nlev = len(levels)
+    if nlev < 2:
+        raise ValueError("AMG hierarchy with a single level: use a direct or Jacobi solve")
+    n0 = levels[0][0].shape[0]
+    A = [sp.csr_matrix((np.zeros(0), np.zeros(0, np.int32), np.zeros(n0 + 1, np.int32)), shape=(n0, n0))]
+    A += [sp_csr(lv[0]) for lv in levels[1:]]
+    for M in A[1:]:
+        diagonal_first(M.indptr, M.indices, M.data)
+    Ps = [sp_csr(lv[1]) for lv in levels[:-1]]
+    Rs = [sp_csr(lv[2]) for lv in levels[:-1]]
+    lev = np.zeros((nlev + 1, 8), np.int64)
+    voff = aptr = anz = pptr = pnz = rptr = rnz = 0
+    for l in range(nlev + 1):
+        lev[l] = (A[l].shape[0] if l < nlev else 0, voff, aptr, anz, pptr, pnz, rptr, rnz)
+        if l < nlev:
+            voff += A[l].shape[0]
+            aptr += A[l].shape[0] + 1
+            anz += A[l].nnz
+        if l < nlev - 1:
+            pptr += Ps[l].shape[0] + 1
+            pnz += Ps[l].nnz
+            rptr += Rs[l].shape[0] + 1
+            rnz += Rs[l].nnz
+    nblk = np.ones(nlev, np.int64)  # level 0: chosen per solve from the step's matrix
+    for l in range(1, nlev):
+        nblk[l] = smoother_blocks(A[l].shape[0], bandwidth(A[l].indptr, A[l].indices), MAX_SMOOTHER_BLOCKS)
+
+    def cat(arrs, dt):
+        return np.ascontiguousarray(np.concatenate(arrs) if arrs else np.zeros(1), dtype=dt)
+
+    if cinv is None:
+        cinv = np.ascontiguousarray(np.linalg.pinv(A[-1].toarray()).ravel())
+    u = np.uint32  # unsigned indices: no wrap-around tests in the loops (kernels/neighbours.build_list)
+    return (lev, nblk,
+            cat([M.indptr for M in A], u), cat([M.indices for M in A], u), cat([M.data for M in A], np.float64),
+            cat([M.indptr for M in Ps], u), cat([M.indices for M in Ps], u), cat([M.data for M in Ps], np.float64),
+            cat([M.indptr for M in Rs], u), cat([M.indices for M in Rs], u), cat([M.data for M in Rs], np.float64),
+            cinv)
+
+
+def sp_csr(M):
+    """A CSR copy with int32 indices, float64 data and sorted, summed entries."""
+    import scipy.sparse as sp
+
+    C = sp.csr_matrix(M, dtype=np.float64, copy=True)
+    C.sum_duplicates()
+    C.indptr = C.indptr.astype(np.int32)
+    C.indices = C.indices.astype(np.int32)
+    return C

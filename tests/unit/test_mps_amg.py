@@ -1,0 +1,131 @@
+"""The numba AMG-preconditioned CG of the PPE (mps/kernels/amg.py) against pyamg and the numpy twins."""
+
+from __future__ import annotations
+
+import numba
+import numpy as np
+import pyamg
+import pytest
+import scipy.sparse as sp
+
+from mps.kernels import amg
+from mps.kernels import reference as ref
+from mps.linsolve import CGAMG, unsigned
+
+
+def _poisson(nx=40, nz=30, shift=0.0):
+    """A 2D 5-point Poisson matrix (SPD with a small shift), diagonal first in each row, int32 indices."""
+    A = (pyamg.gallery.poisson((nz, nx), format="csr") + shift * sp.identity(nx * nz)).tocsr()
+    A.indptr = A.indptr.astype(np.int32)
+    A.indices = A.indices.astype(np.int32)
+    amg.diagonal_first(A.indptr, A.indices, A.data)
+    return A
+
+
+def _hierarchy(A, **kw):
+    ml = pyamg.smoothed_aggregation_solver(A.copy(), symmetry="symmetric", max_coarse=40, improve_candidates=None,
+                                           presmoother=("gauss_seidel", {"sweep": "forward"}),
+                                           postsmoother=("gauss_seidel", {"sweep": "backward"}), **kw)
+    return ml, amg.flatten([(lv.A, getattr(lv, "P", None), getattr(lv, "R", None)) for lv in ml.levels])
+
+
+def _vcycle(A, fl, r, nblock0, nblk):
+    lev = fl[0]
+    tot = lev[-1, amg.VOFF]
+    z = np.zeros_like(r)
+    amg.vcycle(*unsigned(A), nblock0, r, z, lev, nblk, *fl[2:11], fl[11], np.zeros(tot), np.zeros(tot),
+               np.zeros(tot))
+    return z
+
+
+def test_vcycle_with_one_block_is_pyamgs_vcycle():
+    A = _poisson()
+    ml, fl = _hierarchy(A)
+    assert len(ml.levels) >= 3
+    r = np.random.default_rng(1).standard_normal(A.shape[0])
+    z = _vcycle(A, fl, r, 1, np.ones_like(fl[1]))
+    zref = ml.aspreconditioner(cycle="V") @ r
+    assert np.allclose(z, zref, rtol=0, atol=1e-12 * np.abs(zref).max())
+
+
+def test_vcycle_is_symmetric_with_blocks():
+    """Forward pre- and backward post-smoothing: r2.M r1 = r1.M r2 (CG needs a symmetric preconditioner)."""
+    A = _poisson()
+    _, fl = _hierarchy(A)
+    nb0 = amg.smoother_blocks(A.shape[0], amg.bandwidth(A.indptr, A.indices), 8)
+    assert nb0 > 1
+    rng = np.random.default_rng(2)
+    r1, r2 = rng.standard_normal((2, A.shape[0]))
+    z1, z2 = _vcycle(A, fl, r1, nb0, fl[1]), _vcycle(A, fl, r2, nb0, fl[1])
+    assert abs(r2 @ z1 - r1 @ z2) < 1e-12 * abs(r1 @ z1)
+
+
+@pytest.mark.parametrize("forward", [True, False])
+@pytest.mark.parametrize("nblock", [1, 2, 6])
+def test_block_gauss_seidel_equals_sweep_in_block_order(nblock, forward):
+    A = _poisson(12, 10, shift=0.3)
+    n = A.shape[0]
+    assert n // nblock >= amg.bandwidth(A.indptr, A.indices)
+    rng = np.random.default_rng(3)
+    x0, b = rng.standard_normal((2, n))
+    x = x0.copy()
+    amg.gauss_seidel(*unsigned(A), x, b, forward, nblock)
+    expect = ref.gauss_seidel_rows(A.toarray(), x0, b, ref.block_sweep_order(n, nblock, forward))
+    assert np.allclose(x, expect, rtol=0, atol=1e-12)
+
+
+def test_smoother_blocks_are_never_narrower_than_the_bandwidth():
+    for n, bw in [(1000, 10), (1000, 300), (1000, 600), (50, 1), (7, 1)]:
+        k = amg.smoother_blocks(n, bw, 8)
+        assert k == 1 or (k % 2 == 0 and n // k >= bw and k <= 8)
+    assert amg.smoother_blocks(1000, 600, 8) == 1
+    assert amg.smoother_blocks(1000, 10, 8) == 8
+
+
+def test_dot_and_spmv_equal_numpy():
+    A = _poisson(9, 7, shift=0.1)
+    rng = np.random.default_rng(4)
+    x, y = rng.standard_normal((2, A.shape[0]))
+    out = np.empty_like(x)
+    amg.spmv(*unsigned(A), x, out)
+    assert np.allclose(out, A @ x, rtol=1e-14, atol=1e-13)
+    assert amg.dot(x, y) == pytest.approx(float(x @ y), rel=1e-13)
+
+
+def test_pcg_amg_converges_and_repeats_for_any_thread_count():
+    A = _poisson(60, 40)
+    _, fl = _hierarchy(A)
+    b = np.random.default_rng(5).standard_normal(A.shape[0])
+    out = []
+    n_threads = numba.get_num_threads()
+    try:
+        for k in sorted({1, n_threads}):
+            numba.set_num_threads(k)
+            x = np.zeros_like(b)
+            it, res = amg.pcg_amg(*unsigned(A), b, x, 1e-9, 200, *fl)
+            out.append((it, res, x))
+    finally:
+        numba.set_num_threads(n_threads)
+    it, res, x = out[0]
+    assert 0 < it < 40 and res <= 1e-9
+    assert np.linalg.norm(A @ x - b) <= 1.01e-9 * np.linalg.norm(b)
+    for it2, res2, x2 in out[1:]:
+        assert it2 == it and res2 == res and np.array_equal(x2, x)
+
+
+def test_hierarchy_survives_renumbering():
+    """CGAMG.permute: after the unknowns are renumbered, the kept hierarchy still preconditions as well."""
+    A = _poisson(50, 40)
+    b = np.random.default_rng(6).standard_normal(A.shape[0])
+    s = CGAMG(1e-9, reuse_steps=100)
+    x, info = s.solve(A, b, np.zeros_like(b))
+    fresh = s.last_iterations
+    order = np.random.default_rng(7).permutation(A.shape[0])
+    Ap = A[order][:, order].tocsr()
+    Ap.indptr, Ap.indices = Ap.indptr.astype(np.int32), Ap.indices.astype(np.int32)
+    amg.diagonal_first(Ap.indptr, Ap.indices, Ap.data)
+    s.permute(order)
+    xp, info = s.solve(Ap, b[order], np.zeros_like(b))
+    assert info == 0 and s.setups == 1
+    assert s.last_iterations <= fresh + 1
+    assert np.allclose(xp, x[order], rtol=0, atol=1e-6 * np.abs(x).max())
