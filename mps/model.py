@@ -145,6 +145,7 @@ class MPSModel:
         gz1 = max(dom.z_max_m, P.z.max()) + self.r_list
         self.ncx = int(np.ceil((gx1 - self.gx0) / self.r_list))
         self.ncz = int(np.ceil((gz1 - self.gz0) / self.r_list))
+        self.list_width = kn.list_width(self.r_list / d0, DIM)
 
         # the step, assembled from the scene
         self.explicit_terms = [Gravity(opt.fluid.gravity_m_s2)]
@@ -157,7 +158,9 @@ class MPSModel:
         self.clamp_negative = ps.clamp_negative
         self.collision = opt.collision
         self.solver = make_solver(ps, self.n_active)
-        self.sort_interval = ps.amg_reuse_steps if self.solver.name == "cg_amg" else 20
+        # re-sort by cell every 10 steps: memory locality, and a narrow PPE bandwidth for the two-phase
+        # Gauss-Seidel smoother (kernels/amg.py); the AMG hierarchy is permuted along, not rebuilt
+        self.sort_interval = 10
         self.wavemaker = None
         if opt.wavemaker is not None:
             from .wavemaker import MovingWall
@@ -210,7 +213,8 @@ class MPSModel:
         P = self.particles
         cell = kn.cell_index(P.x, P.z, self.gx0, self.gz0, self.r_list, self.ncx, self.ncz)
         order, start = kn.counting_sort(cell, self.ncx * self.ncz)
-        self.ptr, self.nbr = kn.build_list(P.x, P.z, cell, order, start, self.ncx, self.ncz, self.r_list)
+        self.ptr, self.nbr = kn.build_list(P.x, P.z, cell, order, start, self.ncx, self.ncz, self.r_list,
+                                           self.list_width, self.n_active)
         return cell
 
     def _resort(self):

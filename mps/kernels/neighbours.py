@@ -46,12 +46,49 @@ def counting_sort(cell, ncell):
     return order, start
 
 
+@nb.njit(cache=True, inline="always")
+def _scan(i, x, z, cell, order, cell_start, ncx, ncz, r2, out, base, cap):
+    """Neighbours of particle i (3 x 3 cells around its own): the first ``cap`` go to out[base:], all are
+    counted; returns the count."""
+    c = cell[i]
+    cx = c % ncx
+    cz = c // ncx
+    k = 0
+    for dz in range(-1, 2):
+        jz = cz + dz
+        if jz < 0 or jz >= ncz:
+            continue
+        for dx in range(-1, 2):
+            jx = cx + dx
+            if jx < 0 or jx >= ncx:
+                continue
+            cc = jx + ncx * jz
+            for q in range(cell_start[cc], cell_start[cc + 1]):
+                j = order[q]
+                if j == i:
+                    continue
+                ddx = x[j] - x[i]
+                ddz = z[j] - z[i]
+                if ddx * ddx + ddz * ddz < r2:
+                    if k < cap:
+                        out[base + k] = j
+                    k += 1
+    return k
+
+
 @nb.njit(cache=True, parallel=True)
-def build_list(x, z, cell, order, cell_start, ncx, ncz, r_list):
-    """CSR neighbour list: j in nbr[ptr[i]:ptr[i+1]] iff j != i and |r_j - r_i| < r_list.
+def build_list(x, z, cell, order, cell_start, ncx, ncz, r_list, width, n_rows):
+    """CSR neighbour list: j in nbr[ptr[i]:ptr[i+1]] iff j != i and |r_j - r_i| < r_list, for the first
+    ``n_rows`` particles; the rows of the others are empty (the model passes the non-dummy count: dummy
+    particles are neighbours, but nothing is ever computed *for* them, and they are ~40 % of the particles of
+    a tank with three dummy layers).
 
     ``order``/``cell_start`` come from :func:`counting_sort` of ``cell``; the particle arrays themselves are
     re-sorted by cell only now and then (memory locality), so the list is valid for any order.
+
+    One distance pass: each particle's neighbours go to a row of ``width`` slots (a bound on the count, e.g.
+    1.6x the lattice count), then the rows are packed.  If a row overflows (a strongly compressed spot), a
+    second pass fills the packed list directly.  Either way the list is the same, in the same order.
 
     ``ptr`` and ``nbr`` are uint32: numba adds a negative-index wrap-around test to every access through a
     signed index and skips it for unsigned ones, which made the pair loops of every kernel ~2x slower (measured
@@ -59,56 +96,36 @@ def build_list(x, z, cell, order, cell_start, ncx, ncz, r_list):
     """
     n = x.shape[0]
     r2 = r_list * r_list
+    buf = np.empty(n_rows * width, np.uint32)
     cnt = np.zeros(n + 1, np.int64)
-    for i in nb.prange(n):
-        c = cell[i]
-        cx = c % ncx
-        cz = c // ncx
-        k = 0
-        for dz in range(-1, 2):
-            jz = cz + dz
-            if jz < 0 or jz >= ncz:
-                continue
-            for dx in range(-1, 2):
-                jx = cx + dx
-                if jx < 0 or jx >= ncx:
-                    continue
-                cc = jx + ncx * jz
-                for q in range(cell_start[cc], cell_start[cc + 1]):
-                    j = order[q]
-                    if j == i:
-                        continue
-                    ddx = x[j] - x[i]
-                    ddz = z[j] - z[i]
-                    if ddx * ddx + ddz * ddz < r2:
-                        k += 1
-        cnt[i + 1] = k
-    tot = np.cumsum(cnt)
-    if tot[n] >= 2**32:
+    for i in nb.prange(n_rows):
+        cnt[i + 1] = _scan(i, x, z, cell, order, cell_start, ncx, ncz, r2, buf, i * width, width)
+    over = False
+    for i in range(n):
+        if cnt[i + 1] > width:
+            over = True
+        cnt[i + 1] += cnt[i]
+    if cnt[n] >= 2**32:
         raise ValueError("neighbour list too long for uint32 indices")
-    ptr = tot.astype(np.uint32)
-    nbr = np.empty(tot[n], np.uint32)
-    for i in nb.prange(n):
-        c = cell[i]
-        cx = c % ncx
-        cz = c // ncx
-        k = ptr[i]
-        for dz in range(-1, 2):
-            jz = cz + dz
-            if jz < 0 or jz >= ncz:
-                continue
-            for dx in range(-1, 2):
-                jx = cx + dx
-                if jx < 0 or jx >= ncx:
-                    continue
-                cc = jx + ncx * jz
-                for q in range(cell_start[cc], cell_start[cc + 1]):
-                    j = order[q]
-                    if j == i:
-                        continue
-                    ddx = x[j] - x[i]
-                    ddz = z[j] - z[i]
-                    if ddx * ddx + ddz * ddz < r2:
-                        nbr[k] = j
-                        k += 1
+    ptr = cnt.astype(np.uint32)
+    nbr = np.empty(cnt[n], np.uint32)
+    if over:
+        for i in nb.prange(n_rows):
+            _scan(i, x, z, cell, order, cell_start, ncx, ncz, r2, nbr, cnt[i], cnt[i + 1] - cnt[i])
+    else:
+        for i in nb.prange(n_rows):
+            b = i * width
+            for k in range(cnt[i + 1] - cnt[i]):
+                nbr[cnt[i] + k] = buf[b + k]
     return ptr, nbr
+
+
+def list_width(r_list_over_d0: float, dim: int = 2) -> int:
+    """Slots per particle for :func:`build_list`: 1.6x the neighbour count of the square lattice."""
+    m = int(np.ceil(r_list_over_d0)) + 1
+    g = np.arange(-m, m + 1)
+    if dim == 2:
+        r2 = (g[:, None] ** 2 + g[None, :] ** 2).ravel()
+    else:
+        r2 = (g[:, None, None] ** 2 + g[None, :, None] ** 2 + g[None, None, :] ** 2).ravel()
+    return int(np.ceil(1.6 * np.count_nonzero((r2 > 0) & (r2 < r_list_over_d0**2))))

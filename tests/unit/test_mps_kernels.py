@@ -35,9 +35,31 @@ def cloud():
     ncz = int((z.max() - z0) / h) + 2
     cell = kn.cell_index(x, z, x0, z0, h, ncx, ncz)
     order, start = kn.counting_sort(cell, ncx * ncz)
-    ptr, nbr = kn.build_list(x, z, cell, order, start, ncx, ncz, h)
+    ptr, nbr = kn.build_list(x, z, cell, order, start, ncx, ncz, h, 64, n)
     return dict(x=x, z=z, kind=kind, ptr=ptr, nbr=nbr, h=h, vx=rng.normal(size=n), vz=rng.normal(size=n),
+                cell=cell, order=order, start=start, ncx=ncx, ncz=ncz,
                 p=rng.uniform(0, 10, n), m=int((kind != DUMMY).sum()))
+
+
+def test_neighbour_list_overflow_path_gives_the_same_list(cloud):
+    """Rows longer than the slot width take the second pass: same list, same order."""
+    c = cloud
+    counts = np.diff(c["ptr"].astype(np.int64))
+    assert counts.max() <= 64 and counts.max() > 8  # the fixture used the one-pass path
+    ptr, nbr = kn.build_list(c["x"], c["z"], c["cell"], c["order"], c["start"], c["ncx"], c["ncz"], c["h"], 8, len(c["x"]))
+    assert np.array_equal(ptr, c["ptr"]) and np.array_equal(nbr, c["nbr"])
+
+
+def test_neighbour_list_rows_beyond_n_rows_are_empty(cloud):
+    c = cloud
+    k = len(c["x"]) // 2
+    ptr, nbr = kn.build_list(c["x"], c["z"], c["cell"], c["order"], c["start"], c["ncx"], c["ncz"], c["h"], 64, k)
+    assert np.array_equal(ptr[: k + 1], c["ptr"][: k + 1]) and np.all(ptr[k:] == ptr[k])
+    assert np.array_equal(nbr, c["nbr"][: c["ptr"][k]])
+
+
+def test_list_width_is_above_the_lattice_count():
+    assert kn.list_width(3.6) == int(np.ceil(1.6 * 36))  # 36 lattice sites with 0 < r < 3.6 in 2D
 
 
 def test_neighbour_list_equals_all_pairs(cloud):
