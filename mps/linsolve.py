@@ -8,9 +8,11 @@ started from the last pressure, with every iteration in numba:
   for several steps (the matrix changes little from one step to the next; the fine level always smooths with
   the step's own matrix).
 
-The default ``auto`` picks by size, from measurements: on the Koshizuka & Oka dam break (3 200 fluid particles,
-4 840 unknowns, mid-run) a whole step took 29 ms with numba Jacobi-CG (121 iterations, 14 ms in the solve)
-against 45 ms with a reused pyamg hierarchy driven by scipy's CG.  The numba V-cycle replaced that scipy/pyamg
+The default ``auto`` picks by size, from measurements (one thread, the other core busy, first 0.3-0.5 s of each
+case): the solve took 15.3 ms/step with Jacobi-CG (119 iterations) against 7.8 ms/step with the numba AMG (12)
+on the Koshizuka & Oka dam break (5 662 unknowns); 3.3 against 3.0 ms/step on the hydrostatic tank (1 958),
+3.0 against 3.6 ms/step on the weir (2 281).  So AMG above 3 000 unknowns.  (Before the numba V-cycle, pyamg's
+own cycle under scipy's CG lost to Jacobi below ~10 000 unknowns.)  The numba V-cycle replaced that scipy/pyamg
 loop: on the PPE matrix of the 1 m x 2 m dam break at d0 = 0.01 m (25 416 unknowns, t = 0.054 s, one thread,
 the other core busy) one solve to 1e-7 took 29 ms (14 iterations) against 51 ms for pyamg's own V-cycle
 under scipy's CG (11 iterations) and ~300 ms for Jacobi-CG (300 iterations).
@@ -123,7 +125,7 @@ class CGAMG:
         return x, (0 if res <= self.tol else it)
 
 
-AUTO_AMG_UNKNOWNS = 10_000
+AUTO_AMG_UNKNOWNS = 3_000
 
 
 def make_solver(pressure_options, n_unknowns: int):

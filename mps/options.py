@@ -116,9 +116,12 @@ class Pressure(_Strict):
     surface_beta: float = Field(0.97, gt=0, lt=1, description="free surface where n* < beta n0 (seed eq 19)")
     solver: Literal["auto", "cg_amg", "cg_jacobi"] = Field(
         "auto", description="PPE linear solver: CG preconditioned by a reused pyamg hierarchy (cg_amg), by "
-                            "Jacobi (cg_jacobi), or auto: Jacobi below 10 000 unknowns, AMG above (measured)")
+                            "Jacobi (cg_jacobi), or auto: Jacobi below 3 000 unknowns, AMG above (measured)")
     tolerance: float = Field(1.0e-7, gt=0, lt=1, description="relative residual of the PPE solve")
-    amg_reuse_steps: int = Field(10, ge=1, description="steps one AMG hierarchy is reused as preconditioner")
+    amg_reuse_steps: int = Field(
+        50, ge=1, description="steps one AMG hierarchy is reused as preconditioner (rebuilt earlier when CG needs "
+                              "1.5x its fresh iterations; 0.01 m dam break, 0.3 s: 16.4 iterations/step with 50, "
+                              "15.8 with 10, for a fifth of the set-ups)")
 
 
 class Collision(_Strict):
