@@ -99,13 +99,21 @@ class CGAMG:
     def _setup(self, A):
         import pyamg
 
-        with threadpool_limits(1, user_api="blas"):
-            ml = pyamg.smoothed_aggregation_solver(A.copy(), symmetry="symmetric", max_coarse=500,
-                                                   improve_candidates=None)
-            if len(ml.levels) < 2:  # too small to coarsen at max_coarse = 500: coarsen further
-                ml = pyamg.smoothed_aggregation_solver(A.copy(), symmetry="symmetric", max_coarse=10,
+        # pyamg estimates the spectral radius for the prolongator smoothing from np.random.rand without a seed:
+        # seed numpy's global generator for the set-up (and put its state back), or no two runs are the same
+        rng_state = np.random.get_state()
+        try:
+            with threadpool_limits(1, user_api="blas"):
+                np.random.seed(20261212)
+                ml = pyamg.smoothed_aggregation_solver(A.copy(), symmetry="symmetric", max_coarse=500,
                                                        improve_candidates=None)
-            self._levels = [(lv.A, getattr(lv, "P", None), getattr(lv, "R", None)) for lv in ml.levels]
+                if len(ml.levels) < 2:  # too small to coarsen at max_coarse = 500: coarsen further
+                    ml = pyamg.smoothed_aggregation_solver(A.copy(), symmetry="symmetric", max_coarse=10,
+                                                           improve_candidates=None)
+        finally:
+            np.random.set_state(rng_state)
+        self._levels = [(lv.A, getattr(lv, "P", None), getattr(lv, "R", None)) for lv in ml.levels]
+        with threadpool_limits(1, user_api="blas"):
             self._flat = amg.flatten(self._levels)  # the coarse pseudo-inverse: LAPACK, one thread too
         self._age = 0
         self._fresh_iters = None

@@ -129,3 +129,19 @@ def test_hierarchy_survives_renumbering():
     assert info == 0 and s.setups == 1
     assert s.last_iterations <= fresh + 1
     assert np.allclose(xp, x[order], rtol=0, atol=1e-6 * np.abs(x).max())
+
+
+def test_setup_is_reproducible_and_leaves_numpys_generator_alone():
+    """pyamg draws an unseeded random vector in its set-up; CGAMG seeds it, so two solvers agree to the bit."""
+    A = _poisson(30, 20)
+    b = np.random.default_rng(8).standard_normal(A.shape[0])
+    xs = []
+    for seed in (1, 2):
+        np.random.seed(seed)
+        s = CGAMG(1e-10, reuse_steps=10)
+        x, _ = s.solve(A, b, np.zeros_like(b))
+        xs.append(x)
+        after = np.random.rand()
+        np.random.seed(seed)
+        assert after == np.random.rand()  # the global state was put back
+    assert np.array_equal(xs[0], xs[1])
