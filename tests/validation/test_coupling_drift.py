@@ -174,8 +174,10 @@ def mps_absorption_run(case, tmp_path_factory):
     return r
 
 
-#: measured (MPS_WAVES = 10, d0 = 0.02 m, 16 000 steps): X_c -0.0033 ... +0.0414 m, mean rate +0.0020 m/s
-#: (mean eta_m - eta_target = -0.40 mm in front of the paddle), stroke + X_c -0.032 ... +0.123 m
+#: measured (MPS_WAVES = 10, d0 = 0.02 m, 16 000 steps), before the leaky integrator of the absorption:
+#: X_c -0.0033 ... +0.0414 m, mean rate +0.0020 m/s (mean eta_m - eta_target = -0.40 mm in front of the paddle),
+#: stroke + X_c -0.032 ... +0.123 m.  With it (tau = 5 Tp, 2026-12-12, numba AMG):
+#: X_c -0.0039 ... +0.0307 m, rate +0.00036 m/s -> +0.029 m over the case's 80 s, stroke + X_c -0.049 ... +0.114 m
 RATE_GUARD_M_S = 0.004
 
 
@@ -191,13 +193,10 @@ def test_mps_absorption_correction_stays_in_the_room(case, mps_absorption_run):
 
 
 @pytest.mark.long
-@pytest.mark.xfail(strict=True, reason="X_c walks: measured mean rate +0.0020 m/s over 10 Tp (mean eta_m - "
-                   "eta_target = -0.40 mm in front of the paddle) -> +0.160 m over the case's 80 s, on top of "
-                   "the 80 s stroke's +0.160 m: 0.320 m > max_forward_m = 0.25 m (the absorption integrates "
-                   "any mean elevation error; fix belongs to mps/wavemaker.py)")
 def test_mps_absorption_walk_fits_the_room_over_the_whole_case(case, mps_absorption_run):
     """The walk of X_c projected (its mean rate, linear fit) over the case's full near-field duration,
-    added to the full-duration stroke, stays inside the room."""
+    added to the full-duration stroke, stays inside the room.  (Missed before the absorption's leaky
+    integrator: +0.0020 m/s -> +0.160 m walk, 0.320 m > 0.25 m; now +0.029 m, inside.)"""
     r = mps_absorption_run
     wm = case.near_field.wavemaker
     walk = r["rate"] * r["full"]
