@@ -27,9 +27,11 @@ case already being the issue's statement (2 L).
 Measured 2026-12-12 (``python -m pytest -s tests/validation/test_coupling_nest_mps.py [-m long]``), ratio
 H_mps / H_far at 1 L, 2 L (far field 28.2, 28.0 mm):
   CI   flexible 0.410, 0.298;  piston 0.493, 0.307   (reproduced to the digit in three runs)
+  CI   after the dt celerity bound, high-passed absorption and numba AMG (seeded, runs repeat to the bit;
+       3 933 steps): flexible 0.548, 0.395;  piston 0.516, 0.302
   CI with dt_max 1e-3 s (6 484 steps), flexible 0.505, 0.346
   FULL flexible 0.483, 0.357 and 0.462, 0.312 (two runs: 3 242 / 3 314 steps -- not reproducible at this
-       size, presumably the AMG path above 10 000 unknowns or threaded reductions);
+       size: pyamg's set-up drew an unseeded random vector, fixed since);
        piston 0.476, 0.356 and 0.495, 0.349 (3 242 / 3 275 steps)
 The 10 % target is missed at both sizes (strict xfail with these numbers; guards hold the lowest measured
 level).  The loss is the MPS's own and falls with both d0 and dt: about half the height is missing already
@@ -39,7 +41,8 @@ section's own wave within the 5 % tests/validation/test_coupling_far_isolation.p
 dt_max 2e-3 s to stay near 2 min per kind.  The MPS water also settles: its mean level over the window sits
 2-5 mm (a quarter to half a d0) below still water.
 
-Which is closer: the piston, by less than the run-to-run spread -- at 2 L piston 0.307 vs flexible 0.298
+Which is closer: with the current code the flexible wall (CI: 0.548 vs 0.516 at 1 L, 0.395 vs 0.302 at 2 L),
+as the Biesel factor says it should.  Before (older code): the piston, by less than the run-to-run spread -- at 2 L piston 0.307 vs flexible 0.298
 (CI), 0.349-0.356 vs 0.312-0.357 (FULL); at 1 L the piston is ahead at d0 = 0.01 m (0.493 vs 0.410), within
 the spread at d0 = 0.0075 m (0.476-0.495 vs 0.462-0.483).  The 6 % the
 Biesel factor predicts in favour of the flexible wall is buried under the MPS's 50-70 % loss; at d0 = 0.01 m
@@ -195,9 +198,9 @@ FULL = Flume("full", h=0.15, T=0.7, Hw=0.03, d0=0.0075, flume=3.2, dt_max=2e-3, 
 KINDS = ("flexible", "piston")
 
 #: measured ratios H_mps / H_far (1 L, 2 L), see the xfail reasons; the guards sit 0.05 below them
-# flexible: with the dt celerity bound (fe92b08) and the high-passed absorption (3,935 steps); before them 0.410,
-# 0.298 (3,242 steps).  piston: measured before those commits, not re-run since (-m long re-checks it)
-MEASURED_CI = {"flexible": (0.579, 0.342), "piston": (0.493, 0.307)}
+# with the dt celerity bound, the high-passed absorption and the (seeded) numba AMG, 3 933 steps; before them
+# flexible 0.579, 0.342 (Jacobi) and 0.410, 0.298 (3 242 steps)
+MEASURED_CI = {"flexible": (0.548, 0.395), "piston": (0.516, 0.302)}
 MEASURED_FULL = {"flexible": (0.462, 0.312), "piston": (0.476, 0.349)}  # lowest of the runs
 GUARD_MARGIN = 0.05
 
@@ -255,15 +258,15 @@ def test_ci_size_piston_holds_its_measured_level(ci_piston_runs):
 
 
 @pytest.mark.xfail(strict=True, reason="missed (measured, h/d0 = 15, L/d0 = 68, H/d0 = 2.8, dt_max 2e-3): "
-                   "H_mps / H_far at 2 L = 0.342 flexible (0.579 at 1 L; 0.298 before the dt celerity bound), "
-                   "piston 0.307 (0.493 at 1 L, measured before it); target 0.9 ... 1.1; "
+                   "H_mps / H_far at 2 L = 0.395 flexible (0.548 at 1 L), "
+                   "piston 0.302 (0.516 at 1 L); target 0.9 ... 1.1; "
                    "the MPS loses the height on the way and at the paddle at this resolution")
 def test_ci_nest_height_two_wavelengths_from_wall_within_10_percent(ci_runs):
     assert ci_runs["flexible"]["g2L"]["ratio"] == pytest.approx(1.0, abs=0.10)
 
 
 @pytest.mark.long
-@pytest.mark.xfail(strict=True, reason="missed: H_mps / H_far at 2 L = 0.307 for the piston at CI size")
+@pytest.mark.xfail(strict=True, reason="missed: H_mps / H_far at 2 L = 0.302 for the piston at CI size")
 def test_ci_size_piston_two_wavelengths_from_wall_within_10_percent(ci_piston_runs):
     assert ci_piston_runs["piston"]["g2L"]["ratio"] == pytest.approx(1.0, abs=0.10)
 
