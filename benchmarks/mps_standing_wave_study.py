@@ -1,0 +1,462 @@
+"""Study of the MPS near field's numerical damping: the first sloshing mode of
+tests/validation/test_mps_standing_wave.py (1 m tank, h = 0.3 m, a = 3 cm, d0 = 0.02 m) with option overrides.
+
+Prints one line per run:
+
+    overrides | d0 a start | ratio/period R (p[n+2]/p[n] ...) | T/T_lin | KE_mode/KE | steps | wall [| dE/E_w]
+
+R is the amplitude ratio per period fitted to the half-period peaks of the mode amplitude
+A(t) = sum u_i phi_i / sum phi_i^2, phi = sin(kx) cosh(kz) (exactly the measure of the test); T is twice the
+mean spacing of the peaks; KE_mode/KE is the kinetic energy of the fitted mode over that of all fluid at each peak
+(1 - it: particle jitter).  ``--start velocity`` starts a flat lattice moving with the linear mode instead of the
+test's still cosine surface (a staircase on the lattice; any amplitude, e.g. ``--amplitude 0.01`` < d0/2).
+
+``--energy`` runs an instrumented ``MPSModel`` (this script only; the model is untouched: hooks between the
+stages of its own step) that books the change of the fluid's mechanical energy E = sum (|v|^2/2 + g z) (per unit
+mass; times rho d0^2 gives J/m) to each stage of the step: explicit (gravity, viscosity), pressure (correction
+du = -(dt/rho) grad p and its position shift) and collision, per period, in units of the initial wave energy
+E_w = rho g a^2 L / 4 (the -g^2 dt^2/2 per particle and step that symplectic Euler books to gravity and the
+correction gives back is moved from the explicit to the pressure column).  E includes the potential energy of
+the lattice settling (a fraction of d0 over the column), so the pressure column is not pure wave energy.
+
+``--hydrostatic`` runs cases/hydrostatic_tank.yaml with the same overrides and prints p/(rho g h) mean and std at
+the bottom probe over the last second (tests/validation/test_mps_hydrostatic.py); ``--dam-break`` runs
+cases/dam_break.yaml (0.6 s) and prints the front error of tests/validation/test_mps_dam_break.py; ``--nest`` runs
+the CI nest of tests/validation/test_coupling_nest_mps.py (flexible wall) and prints H_mps/H_far at 1 L and 2 L;
+``--gradient-error`` prints how far eq 13 is off for a hydrostatic field on the wave's particles (run_gradient_error).
+``--gradient`` swaps in a gradient variant at script level (make_gradient; ``corr:s`` is the numba kernel of
+mps/kernels/gradient_corrected.py, which the options do not offer yet).
+
+    NUMBA_NUM_THREADS=1 python benchmarks/mps_standing_wave_study.py
+    NUMBA_NUM_THREADS=1 python benchmarks/mps_standing_wave_study.py --set pressure.gradient=standard \\
+        --set collision=null --set pressure.surface_beta=0.95
+    NUMBA_NUM_THREADS=1 python benchmarks/mps_standing_wave_study.py --set collision=null --hydrostatic
+
+Measured 2026-12-12 on afa1fa9 (one thread, one run at a time; R = amplitude ratio per period, 3 periods, d0 =
+0.02 m; "spread" = the same run with dt_max 0.95 / 1.0 / 1.05 ms, which is what round-off-size perturbations do
+to this particle system):
+  defaults R 0.678 (spread 0.59-0.68), T/T_lin 0.916; collision booked 0.2-2 % of E_w per period, viscosity ~0
+  collision off: diverged at 0.33 s; clamp off 0.669; beta 0.95 0.697, 0.90 0.582; gamma 0 0.638 (column
+  sinks), 0.05 0.626; standard source 0.594; gradient standard 0.739 (0.71-0.79, T 0.945), + clamp off 0.867,
+  + beta 0.90 0.824 -- none of these is the cause.
+  eq 13 on the wave's particles (--gradient-error), p = rho g (h - z): spurious horizontal gradient rms 0.14-0.34
+  x rho g k a (the wave's own) in the interior, 0.6-0.7 within 4 d0 of the top, 1.0 in the surface rows.
+  corrected gradient (corr:1) 0.934 (0.89-0.93, T 0.97-0.99), + beta 0.95 0.977 (0.94-0.98); corr:0.5 0.953
+  (0.92-0.98), + beta 0.95 0.939 (0.93-0.94; over 6 periods 0.908, jitter growing); corrected only in the
+  interior 1.13 (growth, T 0.998), only at the surface rows 0.757.  corr:1 without collisions: jitter grows,
+  diverged at 3.6 s.  h/d0 = 30: defaults 0.602, standard 0.818, corr:1 0.947, corr:0.5 + beta 0.95 0.960.
+  Hydrostatic tank p/rho g h mean, std: defaults 0.988, 0.0036; standard 0.998, 0.078; corr:1 0.982, 0.0036;
+  corr:1 + beta 0.95 0.981, 0.0035; corr:0.5 + beta 0.95 0.981, 0.0016.
+  CI nest (flexible, H_mps/H_far at 1 L, 2 L): defaults 0.542, 0.393; standard 0.571, 0.485; corr:1 0.865, 0.666;
+  corr:1 + beta 0.95 0.887, 0.756 (with dt_max 1.9 ms a particle left the top at 5.58 s); corr:0.5 + beta 0.95
+  0.955, 0.901 (perturbed: 0.83-0.96, 0.78-0.84).
+
+Values of ``--set key=value`` are read as YAML (null, true, 0.95, standard); keys are dotted paths into the
+``near_field`` options (mps/options.py).
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import yaml
+
+from mps.errors import Diverged
+from mps.kernels import explicit as kx
+from mps.kernels.gradient_corrected import gradient_corrected
+from mps.kernels.kinds import DUMMY, FLUID
+from mps.model import MPSModel
+from mps.options import NearField
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+from tests.validation.test_mps_standing_wave import A, D0, G, H, K, L_TANK, OMEGA, T_LIN  # noqa: E402
+from tests.validation.test_mps_standing_wave import scene as _test_scene  # noqa: E402
+
+HYDRO_CASE = ROOT / "cases" / "hydrostatic_tank.yaml"
+
+
+def apply_overrides(d: dict, sets: list[str]) -> dict:
+    for s in sets:
+        key, _, val = s.partition("=")
+        v = yaml.safe_load(val)
+        parts = key.split(".")
+        node = d
+        for p in parts[:-1]:
+            if node.get(p) is None:
+                node[p] = {}
+            node = node[p]
+        node[parts[-1]] = v
+    return d
+
+
+def scene(sets: list[str], periods: int, d0: float, a: float = A) -> NearField:
+    """The test's scene (same geometry), ``periods`` linear periods long, at spacing ``d0``, amplitude ``a``."""
+    d = _test_scene().model_dump(mode="json", exclude_unset=True)
+    d["duration_s"] = periods * T_LIN
+    d["particle_spacing_m"] = d0
+    if a != A:  # the test's surface polygon with another amplitude
+        xs = np.linspace(0.0, L_TANK, 101)
+        d["fluid_regions"] = [{"polygon_m": [[0.0, 0.0], [L_TANK, 0.0]]
+                               + [[float(x), float(H + a * np.cos(K * x))] for x in xs[::-1]]}]
+    return NearField.model_validate(apply_overrides(d, sets))
+
+
+class Instrumented(MPSModel):
+    """The model's own step with energy bookkeeping hooked in between its stages (no copy of the step):
+    a first explicit term records E before the explicit stage, a wrapper of the gradient records E after it
+    (the pressure solve moves nothing), and the collision is moved into ``_check`` (called right after the
+    correction, before anything else touches the particles) to record E before and after it."""
+
+    class _Mark:
+        def __init__(self, m):
+            self.m = m
+
+        def add(self, m, ax, az):
+            self.m._e0 = self.m.energy()
+
+    def __init__(self, opt):
+        super().__init__(opt)
+        self.g = opt.fluid.gravity_m_s2
+        self.book = {"explicit": 0.0, "pressure": 0.0, "collision": 0.0}
+        self.history = []  # (t, cumulative explicit, pressure, collision)
+        self._collision = self.collision
+        self.collision = None
+        self.explicit_terms.insert(0, self._Mark(self))
+        self.set_gradient(self.gradient)
+
+    def set_gradient(self, fn):
+        def wrapped(*args):
+            self._e1 = self.energy()
+            return fn(*args)
+
+        self.gradient = wrapped
+
+    def energy(self) -> float:
+        P = self.particles
+        f = P.kind == FLUID
+        return float(np.sum(0.5 * (P.vx[f] ** 2 + P.vz[f] ** 2) + self.g * P.z[f]))
+
+    def step(self):
+        dt = super().step()
+        self.history.append((self.t, self.book["explicit"], self.book["pressure"], self.book["collision"]))
+        return dt
+
+    def _check(self, dt):
+        P = self.particles
+        e2 = self.energy()
+        c = self._collision
+        if c is not None:
+            kx.collision(P.x, P.z, P.vx, P.vz, P.kind, self.ptr, self.nbr, c.distance_ratio * self.d0,
+                         c.restitution, dt)
+        e3 = self.energy()
+        # symplectic Euler books -g^2 dt^2/2 per fluid particle to gravity and gives it back in the correction
+        # (du = +g dt in still water): moved from one to the other so each column shows its own excess
+        hg = 0.5 * (self.g * dt) ** 2 * np.count_nonzero(P.kind == FLUID)
+        self.book["explicit"] += self._e1 - self._e0 + hg
+        self.book["pressure"] += e2 - self._e1 - hg
+        self.book["collision"] += e3 - e2
+        super()._check(dt)
+
+
+def _pairs(x, z, kind, ptr, nbr, re):
+    """Interacting pairs of the gradient (fluid i, non-dummy j, 0 < r < r_e): i, j, dx, dz, r^2, w."""
+    i = np.repeat(np.arange(x.shape[0]), np.diff(ptr))
+    j = np.asarray(nbr)
+    keep = (kind[i] == FLUID) & (kind[j] != DUMMY)
+    i, j = i[keep], j[keep]
+    dx, dz = x[j] - x[i], z[j] - z[i]
+    r2 = dx * dx + dz * dz
+    r = np.sqrt(r2)
+    keep = (r > 0) & (r < re)
+    i, j, dx, dz, r2, r = i[keep], j[keep], dx[keep], dz[keep], r2[keep], r[keep]
+    return i, j, dx, dz, r2, re / r - 1.0
+
+
+def make_gradient(name: str):
+    """Script-level (numpy) gradient variants, same call signature as mps.kernels.gradient:
+
+    * ``stab:s``: (D/n0) sum_j (p_j - p_i + s (p_i - p_hat_i)) r_ij w / r^2 -- s = 1 is the standard gradient
+      (seed eq 13), s = 0 the plain difference gradient without Koshizuka's p_hat stabiliser;
+    * ``anti:s``: (D/n0) sum_j (p_j - p_i + s 2 p_i) r_ij w / r^2 -- s = 1 is the antisymmetric default;
+    * ``corr:s``: (1/n0) sum_j (p_j - p_i + s (p_i - p_hat_i)) C_i r_ij w / r^2 with the corrective matrix
+      C_i = [(1/n0) sum_j w r_ij r_ij^T / r^2]^-1 (first-order consistent; = D I on the full lattice);
+    * ``csurf:s`` / ``cint:s``: ``corr:s`` only where the gradient's own neighbourhood is short
+      (sum_j w < 0.97 n0: the free-surface rows) / only where it is full, ``stab:s`` elsewhere.
+    """
+    kind_, _, sval = name.partition(":")
+    s = float(sval or 1.0)
+    if kind_ == "corr":  # the numba kernel (mps/kernels/gradient_corrected.py), same formula as below
+        def kernel(x, z, p, p_hat, kind, ptr, nbr, re, dim_over_n0):
+            return gradient_corrected(x, z, p, p_hat, kind, ptr, nbr, re, dim_over_n0, s)
+
+        return kernel
+
+    def grad(x, z, p, p_hat, kind, ptr, nbr, re, dim_over_n0):
+        n = x.shape[0]
+        i, j, dx, dz, r2, w = _pairs(x, z, kind, ptr, nbr, re)
+        if kind_ == "anti":
+            f = (p[j] - p[i] + s * 2.0 * p[i]) * w / r2
+        else:
+            f = (p[j] - p[i] + s * (p[i] - p_hat[i])) * w / r2
+        gx = np.bincount(i, f * dx, minlength=n)
+        gz = np.bincount(i, f * dz, minlength=n)
+        if kind_ in ("stab", "anti"):
+            return dim_over_n0 * gx, dim_over_n0 * gz
+        if kind_ not in ("corr", "csurf", "cint"):
+            raise ValueError(f"unknown gradient variant {name}")
+        n0 = 2.0 / dim_over_n0
+        mxx = np.bincount(i, w * dx * dx / r2, minlength=n) / n0
+        mxz = np.bincount(i, w * dx * dz / r2, minlength=n) / n0
+        mzz = np.bincount(i, w * dz * dz / r2, minlength=n) / n0
+        det = mxx * mzz - mxz**2
+        ok = det > 1e-6 * (mxx + mzz) ** 2  # a degenerate neighbourhood (a lone pair) keeps D I
+        if kind_ != "corr":
+            short = np.bincount(i, w, minlength=n) < 0.97 * n0
+            ok &= short if kind_ == "csurf" else ~short
+        det = np.where(ok, det, 1.0)
+        cxx = np.where(ok, mzz / det, 2.0)
+        czz = np.where(ok, mxx / det, 2.0)
+        cxz = np.where(ok, -mxz / det, 0.0)
+        return (cxx * gx + cxz * gz) / n0, (cxz * gx + czz * gz) / n0
+
+    return grad
+
+
+def mode_amplitude(P) -> tuple[float, float, float]:
+    """(A, kinetic energy of the fitted mode, kinetic energy of all fluid), energies per unit mass summed."""
+    f = P.kind == FLUID
+    x, z = P.x[f], P.z[f]
+    phi = np.sin(K * x) * np.cosh(K * z)
+    amp = float(np.sum(P.vx[f] * phi) / np.sum(phi * phi))
+    ke_mode = 0.5 * amp**2 * float(np.sum(phi**2 + (np.cos(K * x) * np.sinh(K * z)) ** 2))
+    ke = 0.5 * float(np.sum(P.vx[f] ** 2 + P.vz[f] ** 2))
+    return amp, ke_mode, ke
+
+
+def velocity_start(m, a: float) -> None:
+    """Flat lattice moving with the linear mode at eta = 0, d eta/dt = a omega cos(kx) (no staircase surface)."""
+    P = m.particles
+    f = P.kind == FLUID
+    s = a * OMEGA / np.sinh(K * H)
+    P.vx[f] = -s * np.sin(K * P.x[f]) * np.cosh(K * P.z[f])
+    P.vz[f] = s * np.cos(K * P.x[f]) * np.sinh(K * P.z[f])
+
+
+def run_wave(sets: list[str], periods: int, d0: float, energy: bool, a: float = A, start: str = "surface",
+             gradient: str | None = None) -> str:
+    nf = scene(sets, periods, d0, 0.0 if start == "velocity" else a)
+    m = (Instrumented if energy else MPSModel)(nf)
+    if gradient:
+        fn = make_gradient(gradient)
+        if energy:
+            m.set_gradient(fn)
+        else:
+            m.gradient = fn
+    if start == "velocity":
+        velocity_start(m, a)
+    rec = [(m.t, *mode_amplitude(m.particles))]
+    c = time.perf_counter()
+    status = "ok"
+    try:
+        while m.t < m.t_end:
+            m.step()
+            rec.append((m.t, *mode_amplitude(m.particles)))
+    except Diverged as e:
+        status = f"DIVERGED at t={m.t:.3f}: {str(e)[:80]}"
+    wall = time.perf_counter() - c
+    t, amp, ke_mode, ke = np.array(rec).T
+    # |A| peaks twice per period: at T/4 + n T/2 from a still surface, at n T/2 from the moving flat lattice
+    t0 = 0.25 * T_LIN if start == "surface" else 0.0
+    peaks, t_peaks, share = [], [], []
+    for n in range(2 * periods):
+        tc = t0 + n * T_LIN / 2
+        w = np.flatnonzero((t >= tc - T_LIN / 4) & (t < tc + T_LIN / 4))
+        if w.size == 0 or (n == 2 * periods - 1 and start == "velocity" and t[-1] < tc + T_LIN / 4 - 1e-9):
+            break
+        j = w[np.abs(amp[w]).argmax()]
+        peaks.append(abs(amp[j]))
+        t_peaks.append(t[j])
+        share.append(ke_mode[j] / ke[j])
+    peaks = np.array(peaks)
+    ratio = float(np.exp(2 * np.polyfit(np.arange(len(peaks)), np.log(peaks), 1)[0])) if len(peaks) > 1 else np.nan
+    per = [round(float(peaks[n + 2] / peaks[n]), 3) for n in range(len(peaks) - 2)]
+    t_sim = float(2 * np.mean(np.diff(t_peaks))) if len(t_peaks) > 1 else np.nan
+    label = " ".join(sets + ([f"gradient*={gradient}"] if gradient else [])) or "defaults"
+    line = (f"{label} | d0={d0} a={a} start={start} | ratio/period {ratio:.3f} (p[n+2]/p[n] {per}) | "
+            f"T/T_lin {t_sim / T_LIN:.4f} | KE_mode/KE at peaks {np.round(share, 2).tolist()} | "
+            f"steps {m.step_count} | wall {wall:.1f} s | {status}")
+    if energy:
+        ew = 0.25 * G * a**2 * L_TANK / d0**2  # initial wave energy, per unit mass (sum over particles)
+        hist = np.array(m.history)
+        parts = []
+        for n in range(periods):
+            i0 = np.searchsorted(hist[:, 0], n * T_LIN)
+            i1 = min(np.searchsorted(hist[:, 0], (n + 1) * T_LIN), len(hist) - 1)
+            if i1 <= i0:
+                break
+            base = hist[i0 - 1, 1:] if i0 > 0 else np.zeros(3)
+            d = (hist[i1, 1:] - base) / ew
+            parts.append(f"P{n + 1}: expl {d[0]:+.3f} pres {d[1]:+.3f} coll {d[2]:+.3f}")
+        line += " | dE/E_w " + "; ".join(parts)
+    return line
+
+
+def run_hydrostatic(sets: list[str], gradient: str | None = None) -> str:
+    from coupling.scene import load_scene
+
+    sc, _ = load_scene(HYDRO_CASE)
+    d = sc.near_field.model_dump(mode="json", exclude_unset=True)
+    nf = NearField.model_validate(apply_overrides(d, sets))
+    m = MPSModel(nf)
+    if gradient:
+        m.gradient = make_gradient(gradient)
+    c = time.perf_counter()
+    status = "ok"
+    try:
+        while m.t < m.t_end:
+            m.step()
+    except Diverged as e:
+        status = f"DIVERGED at t={m.t:.3f}: {str(e)[:80]}"
+    wall = time.perf_counter() - c
+    ds = m.probes_dataset()
+    h = nf.fluid_regions[0].box_m[3]
+    rgh = nf.fluid.density_kg_m3 * nf.fluid.gravity_m_s2 * h
+    last = ds.p_bottom.where(ds.time >= m.t - 1.0, drop=True).values / rgh
+    label = " ".join(sets + ([f"gradient*={gradient}"] if gradient else [])) or "defaults"
+    n_f = int(np.count_nonzero(m.particles.kind == FLUID))
+    return (f"hydrostatic {label} | p/rho g h mean {last.mean():.4f} std {last.std():.4f} | "
+            f"fluid {n_f} | steps {m.step_count} | wall {wall:.1f} s | {status}")
+
+
+def run_dam_break(sets: list[str], gradient: str | None = None) -> str:
+    """cases/dam_break.yaml (0.6 s: surge, run-up on the far wall, spray) with the same overrides: the front error
+    of tests/validation/test_mps_dam_break.py (T <= 3) and whether the violent part runs through."""
+    from coupling.scene import load_scene
+    from tests.validation.test_mps_dam_break import CASE, MM_FILES, mm_points, rms_rel_error
+
+    sc, _ = load_scene(CASE)
+    d = sc.near_field.model_dump(mode="json", exclude_unset=True)
+    d["snapshot_interval_s"] = None
+    nf = NearField.model_validate(apply_overrides(d, sets))
+    m = MPSModel(nf)
+    if gradient:
+        m.gradient = make_gradient(gradient)
+    c = time.perf_counter()
+    status = "ok"
+    try:
+        while m.t < m.t_end:
+            m.step()
+    except Diverged as e:
+        status = f"DIVERGED at t={m.t:.3f}: {str(e)[:80]}"
+    wall = time.perf_counter() - c
+    ds = m.probes_dataset()
+    L = nf.fluid_regions[0].box_m[1] - nf.fluid_regions[0].box_m[0]
+    T = ds.time.values * np.sqrt(2 * nf.fluid.gravity_m_s2 / L)
+    errs = {k: rms_rel_error(T, ds.front_x.values / L, mm_points(k)) for k in MM_FILES} if T[-1] > 3 else {}
+    label = " ".join(sets + ([f"gradient*={gradient}"] if gradient else [])) or "defaults"
+    return (f"dam break {label} | front RMS err " + ", ".join(f"{k} {v:.3f}" for k, v in errs.items())
+            + f" | t {m.t:.3f} s | removed {sum(m.removed.values())} | steps {m.step_count} | wall {wall:.1f} s"
+            f" | {status}")
+
+
+def run_nest_ci(sets: list[str], gradient: str | None = None) -> str:
+    """The CI nest of tests/validation/test_coupling_nest_mps.py (flexible wall, h/d0 = 15, ~2 min): H_mps/H_far at
+    1 L and 2 L.  run_nest builds its own MPSModel, so a ``--gradient`` variant is installed in place of the
+    scene's gradient model in mps.model's table for this process only."""
+    import dataclasses
+    import tempfile
+
+    import mps.model as mm
+    from coupling.scene import Scene
+    from tests.validation.test_coupling_nest_mps import CI, run_and_measure
+
+    class Overridden(type(CI)):
+        def scene(self, kind):
+            d = super().scene(kind).model_dump(mode="json", exclude_unset=True)
+            d["near_field"] = apply_overrides(d["near_field"], sets)
+            return Scene.model_validate(d)
+
+    fl = Overridden(**dataclasses.asdict(CI))
+    if gradient:
+        mm._GRADIENTS[fl.scene("flexible").near_field.pressure.gradient] = make_gradient(gradient)
+    with tempfile.TemporaryDirectory() as tmp:
+        try:
+            r = run_and_measure(fl, "flexible", Path(tmp))
+        except AssertionError as e:
+            return f"nest CI flexible {' '.join(sets)} {gradient or ''} | DIVERGED {str(e)[:100]}"
+    label = " ".join(sets + ([f"gradient*={gradient}"] if gradient else [])) or "defaults"
+    g = [f"{n}: H_far {r[n]['H_far'] * 1e3:.2f} mm H_mps {r[n]['H_mps'] * 1e3:.2f} mm ratio {r[n]['ratio']:.3f} "
+         f"(mean level {r[n]['mean_mps'] * 1e3:+.1f} mm)" for n in CI.gauges]
+    return f"nest CI flexible {label} | " + " | ".join(g) + f" | steps {r['steps']} | wall {r['wall_s']:.0f} s"
+
+
+def run_gradient_error(sets: list[str], gradient: str | None = None) -> str:
+    """How wrong is eq 13 in the wave?  At T/2 and T of the test's run (with the overrides), the gradient of the
+    linear field p = rho g (h - z) (no p_hat) by eq 13 and by the corrected kernel, against the exact (0, -rho g):
+    rms horizontal error in units of the wave's own horizontal pressure gradient rho g k a, rms vertical error in
+    units of rho g, for the interior, the rows within 4 d0 of the top and the free-surface rows."""
+    from mps.kernels import gradient as kg
+
+    m = MPSModel(scene(sets, 1, D0))
+    if gradient:
+        m.gradient = make_gradient(gradient)
+    rho, g = m.rho, m.opt.fluid.gravity_m_s2
+    wave = rho * g * K * A
+    out = []
+    for tt in (0.5 * T_LIN, T_LIN):
+        while m.t < tt:
+            m.step()
+        P = m.particles
+        f = P.kind == FLUID
+        p = rho * g * (H - P.z)
+        gx, gz = kg.gradient_standard(P.x, P.z, p, p, P.kind, m.ptr, m.nbr, m.re_n, m.grad_coef)
+        cx, cz = gradient_corrected(P.x, P.z, p, p, P.kind, m.ptr, m.nbr, m.re_n, m.grad_coef, 0.0)
+        surf = f & (m.n_now < m.beta * m.n0)
+        near = f & ~surf & (P.z > P.z[f].max() - 4 * m.d0)
+        for name, sel in (("interior", f & ~surf & ~near), ("top 4 d0", near), ("surface rows", surf)):
+            ex = np.sqrt(np.mean(gx[sel] ** 2)) / wave
+            ez = np.sqrt(np.mean((gz[sel] + rho * g) ** 2)) / (rho * g)
+            cerr = np.sqrt(np.mean(cx[sel] ** 2 + (cz[sel] + rho * g) ** 2)) / (rho * g)
+            out.append(f"t={m.t:.2f} {name} (N={int(sel.sum())}): eq13 x {ex:.2f} rho g k a, z {ez:.3f} rho g; "
+                       f"corrected rms {cerr:.0e} rho g")
+    label = " ".join(sets + ([f"gradient*={gradient}"] if gradient else [])) or "defaults"
+    return f"gradient error of p = rho g (h - z) in the wave, {label} | " + " | ".join(out)
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="near_field override")
+    ap.add_argument("--periods", type=int, default=3)
+    ap.add_argument("--d0", type=float, default=D0)
+    ap.add_argument("--amplitude", type=float, default=A, help="initial surface amplitude a [m]")
+    ap.add_argument("--start", choices=("surface", "velocity"), default="surface",
+                    help="surface: the test's still cosine surface; velocity: flat lattice moving with the mode")
+    ap.add_argument("--gradient", default=None, help="script-level gradient variant stab:s, anti:s, corr:s "
+                                                     "(see make_gradient)")
+    ap.add_argument("--energy", action="store_true", help="book the energy change of each stage of the step")
+    ap.add_argument("--hydrostatic", action="store_true", help="hydrostatic tank with the same overrides")
+    ap.add_argument("--dam-break", action="store_true", help="the dam-break case (0.6 s) with the same overrides")
+    ap.add_argument("--nest", action="store_true", help="the CI nest (flexible wall) with the same overrides")
+    ap.add_argument("--gradient-error", action="store_true",
+                    help="eq-13 vs corrected gradient of a hydrostatic field on the wave's particles at T/2, T")
+    a = ap.parse_args(argv)
+    if a.hydrostatic:
+        line = run_hydrostatic(a.set, a.gradient)
+    elif a.dam_break:
+        line = run_dam_break(a.set, a.gradient)
+    elif a.nest:
+        line = run_nest_ci(a.set, a.gradient)
+    elif a.gradient_error:
+        line = run_gradient_error(a.set, a.gradient)
+    else:
+        line = run_wave(a.set, a.periods, a.d0, a.energy, a.amplitude, a.start, a.gradient)
+    print(line, flush=True)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,148 @@
+"""The corrected gradient kernel (mps/kernels/gradient_corrected.py): equal to its all-pairs numpy twin on a
+disordered cloud with walls and dummies, eq 13 on the full lattice, exact for linear fields where eq 13 is not
+(a sheared lattice, the free-surface rows)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from mps.kernels import gradient as kg
+from mps.kernels import neighbours as kn
+from mps.kernels.density import lattice_constants
+from mps.kernels.gradient_corrected import DEGENERATE, gradient_corrected
+from mps.kernels.kinds import DUMMY, FLUID, WALL
+
+RE = 3.1
+
+
+def reference(x, z, p, p_hat, kind, re, dim_over_n0, stab=1.0):
+    """Slow numpy twin (all pairs, no neighbour list) of ``gradient_corrected``, same formula."""
+    dx = x[None, :] - x[:, None]
+    dz = z[None, :] - z[:, None]
+    r = np.hypot(dx, dz)
+    with np.errstate(divide="ignore"):
+        w = np.where((r > 0) & (r < re), re / np.where(r > 0, r, 1.0) - 1.0, 0.0)
+    a = w / np.where(r > 0, r * r, 1.0) * (kind[None, :] != DUMMY)
+    n0 = 2.0 / dim_over_n0
+    coefm = p[None, :] - p[:, None] + stab * (p[:, None] - p_hat[:, None])
+    s = np.stack([(coefm * a * dx).sum(1), (coefm * a * dz).sum(1)], -1)
+    M = np.empty((len(x), 2, 2))
+    M[:, 0, 0] = (a * dx * dx).sum(1)
+    M[:, 0, 1] = M[:, 1, 0] = (a * dx * dz).sum(1)
+    M[:, 1, 1] = (a * dz * dz).sum(1)
+    M /= n0
+    det = np.linalg.det(M)
+    ok = det > DEGENERATE * np.trace(M, axis1=1, axis2=2) ** 2
+    C = np.where(ok[:, None, None], np.linalg.inv(np.where(ok[:, None, None], M, np.eye(2))), 2.0 * np.eye(2))
+    g = np.einsum("nab,nb->na", C, s) / n0
+    fl = kind == FLUID
+    return np.where(fl, g[:, 0], 0.0), np.where(fl, g[:, 1], 0.0)
+
+
+def _lists(x, z, h):
+    x0, z0 = x.min() - h, z.min() - h
+    ncx = int((x.max() - x0) / h) + 2
+    ncz = int((z.max() - z0) / h) + 2
+    cell = kn.cell_index(x, z, x0, z0, h, ncx, ncz)
+    order, start = kn.counting_sort(cell, ncx * ncz)
+    return kn.build_list(x, z, cell, order, start, ncx, ncz, h, kn.list_width(h), x.shape[0])
+
+
+def _lattice(nx, nz, shear=0.0):
+    g = np.stack(np.meshgrid(np.arange(nx) + 0.5, np.arange(nz) + 0.5), -1).reshape(-1, 2)
+    x = np.ascontiguousarray(g[:, 0] + shear * g[:, 1])
+    z = np.ascontiguousarray(g[:, 1])
+    return x, z
+
+
+@pytest.fixture(scope="module")
+def cloud():
+    rng = np.random.default_rng(11)
+    x, z = _lattice(24, 18)
+    x = x + rng.uniform(-0.3, 0.3, x.shape)
+    z = z + rng.uniform(-0.3, 0.3, z.shape)
+    kind = np.full(x.shape, FLUID, np.int64)
+    kind[z < 3.5] = WALL
+    kind[z < 1.5] = DUMMY
+    order = np.argsort(kind == DUMMY, kind="stable")
+    x, z, kind = np.ascontiguousarray(x[order]), np.ascontiguousarray(z[order]), kind[order]
+    ptr, nbr = _lists(x, z, RE + 0.5)
+    p = rng.uniform(0.0, 10.0, x.shape)
+    return dict(x=x, z=z, kind=kind, ptr=ptr, nbr=nbr, p=p)
+
+
+@pytest.mark.parametrize("stab", [1.0, 0.5, 0.0])
+def test_equals_numpy_twin(cloud, stab):
+    c = cloud
+    ph = kg.pressure_min(c["x"], c["z"], c["p"], c["kind"], c["ptr"], c["nbr"], RE)
+    got = gradient_corrected(c["x"], c["z"], c["p"], ph, c["kind"], c["ptr"], c["nbr"], RE, 0.4, stab)
+    want = reference(c["x"], c["z"], c["p"], ph, c["kind"], RE, 0.4, stab)
+    np.testing.assert_allclose(got, want, rtol=1e-10, atol=1e-10)
+
+
+def test_default_stabiliser_is_one(cloud):
+    c = cloud
+    ph = kg.pressure_min(c["x"], c["z"], c["p"], c["kind"], c["ptr"], c["nbr"], RE)
+    a = gradient_corrected(c["x"], c["z"], c["p"], ph, c["kind"], c["ptr"], c["nbr"], RE, 0.4)
+    b = gradient_corrected(c["x"], c["z"], c["p"], ph, c["kind"], c["ptr"], c["nbr"], RE, 0.4, 1.0)
+    np.testing.assert_array_equal(a[0], b[0])
+    np.testing.assert_array_equal(a[1], b[1])
+
+
+def _setup(shear=0.0, jitter=0.0):
+    x, z = _lattice(30, 20, shear)
+    if jitter:
+        rng = np.random.default_rng(5)
+        x = x + rng.uniform(-jitter, jitter, x.shape)
+        z = z + rng.uniform(-jitter, jitter, z.shape)
+    kind = np.full(x.shape, FLUID, np.int64)
+    ptr, nbr = _lists(x, z, RE + 0.5)
+    n0, _ = lattice_constants(RE, 2)
+    # interior: the whole r_e disc inside the block; top rows: the block's upper edge within r_e
+    xl, xr = RE + 0.5 + 20 * shear + jitter, 30 - RE - 0.5 - jitter
+    inner = (x > xl) & (x < xr) & (z > RE + 0.5 + jitter) & (z < 20 - RE - 0.5 - jitter)
+    top = (z > 20 - 2) & (x > xl) & (x < xr)
+    return x, z, kind, ptr, nbr, 2.0 / n0, inner, top
+
+
+def test_is_eq13_on_the_full_lattice():
+    """C_i = D I on the full square lattice: the corrected gradient equals seed eq 13 for any p there."""
+    x, z, kind, ptr, nbr, dn0, inner, _ = _setup()
+    p = np.random.default_rng(3).uniform(0, 5, x.shape)
+    ph = kg.pressure_min(x, z, p, kind, ptr, nbr, RE)
+    a = gradient_corrected(x, z, p, ph, kind, ptr, nbr, RE, dn0)
+    b = kg.gradient_standard(x, z, p, ph, kind, ptr, nbr, RE, dn0)
+    np.testing.assert_allclose(a[0][inner], b[0][inner], rtol=1e-12, atol=1e-12)
+    np.testing.assert_allclose(a[1][inner], b[1][inner], rtol=1e-12, atol=1e-12)
+
+
+@pytest.mark.parametrize("shear, jitter", [(0.0, 0.0), (0.15, 0.0), (0.0, 0.1)])
+def test_linear_field_exact_where_eq13_is_not(shear, jitter):
+    """p = 3 x - 7 z (s = 0): exact at every particle with a spanning neighbourhood, the top rows, a sheared
+    and a disordered lattice included.  Eq 13 without stabiliser (p_hat = p) misses the top rows by a factor,
+    and on a lattice disordered by +-0.1 d0 its interior gradient is off by up to 0.58 (rms 0.21) of 7.6."""
+    x, z, kind, ptr, nbr, dn0, inner, top = _setup(shear, jitter)
+    p = 3.0 * x - 7.0 * z
+    gx, gz = gradient_corrected(x, z, p, p, kind, ptr, nbr, RE, dn0, 0.0)
+    sel = inner | top
+    assert inner.sum() > 100 and top.sum() > 20
+    np.testing.assert_allclose(gx[sel], 3.0, rtol=0, atol=1e-9)
+    np.testing.assert_allclose(gz[sel], -7.0, rtol=0, atol=1e-9)
+    sx, sz = kg.gradient_standard(x, z, p, p, kind, ptr, nbr, RE, dn0)
+    assert np.abs(sz[top] + 7.0).max() > 2.0  # the truncated neighbourhood under-estimates it
+    if jitter:
+        assert np.abs(sx[inner] - 3.0).max() > 0.3
+
+
+def test_degenerate_neighbourhood_falls_back_to_eq13():
+    """A lone pair (collinear neighbourhood) keeps C = D I."""
+    x = np.array([0.0, 1.0, 10.0])
+    z = np.zeros(3)
+    kind = np.full(3, FLUID, np.int64)
+    ptr, nbr = _lists(x, z, RE + 0.5)
+    p = np.array([1.0, 3.0, 0.0])
+    a = gradient_corrected(x, z, p, p, kind, ptr, nbr, RE, 0.4, 0.0)
+    b = kg.gradient_standard(x, z, p, p, kind, ptr, nbr, RE, 0.4)
+    np.testing.assert_allclose(a, b, rtol=1e-12)
+    assert np.all(np.isfinite(a))
