@@ -32,6 +32,7 @@ from .errors import Diverged
 from .geometry import INFLOW_CODE, build_particles
 from .kernels import explicit as kx
 from .kernels import gradient as kg
+from .kernels.gradient_corrected import gradient_corrected
 from .kernels import neighbours as kn
 from .kernels import ppe as kp
 from .kernels import viscosity as kv
@@ -99,7 +100,8 @@ class MixedSource:
         return kp.source_mixed(free, div, m.n_k, m.n0, m.rho / dt, m.rho / dt**2, self.gamma)
 
 
-_GRADIENTS = {"standard": kg.gradient_standard, "antisymmetric": kg.gradient_antisymmetric}
+_GRADIENTS = {"standard": kg.gradient_standard, "antisymmetric": kg.gradient_antisymmetric,
+              "corrected": gradient_corrected}
 
 
 class MPSModel:
@@ -154,6 +156,9 @@ class MPSModel:
         ps = opt.pressure
         self.source = StandardSource(ps.relaxation) if ps.source == "standard" else MixedSource(ps.mixed_gamma)
         self.gradient = _GRADIENTS[ps.gradient]
+        if ps.gradient == "corrected":
+            stab = ps.corrected_stabiliser
+            self.gradient = lambda *args: gradient_corrected(*args, stab)
         self.sound_speed = ps.weak_compressibility.sound_speed_m_s if ps.weak_compressibility else None
         self.clamp_negative = ps.clamp_negative
         self.collision = opt.collision

@@ -106,9 +106,14 @@ class Pressure(_Strict):
     mixed_gamma: float = Field(0.01, ge=0, le=1, description="weight of the density-deviation part of 'mixed'")
     relaxation: float = Field(1.0, gt=0, le=1, description="factor on the 'standard' source (Koshizuka's "
                                                              "MPS uses 0.2)")
-    gradient: Literal["standard", "antisymmetric"] = Field(
-        "antisymmetric", description="standard: seed eq 13 with p_hat = min p_j; antisymmetric: momentum-"
-                                "conserving pair form (the idea of Khayyer & Gotoh's CMPS)")
+    gradient: Literal["standard", "antisymmetric", "corrected"] = Field(
+        "corrected", description="corrected: seed eq 13 with a corrective matrix (exact for linear pressure fields "
+                                 "on any neighbourhood; the default, README 'Near-field defaults'); standard: seed "
+                                 "eq 13 with p_hat = min p_j; antisymmetric: momentum-conserving pair form (the "
+                                 "idea of Khayyer & Gotoh's CMPS)")
+    corrected_stabiliser: float = Field(
+        1.0, ge=0, le=1, description="weight s of Koshizuka's p_hat term in the corrected gradient: "
+                                      "p_j - p_i + s (p_i - p_hat_i) (1: eq 13's p_j - p_hat_i)")
     weak_compressibility: WeakCompressibility | None = None
     clamp_negative: bool = Field(
         True, description="set negative pressures to zero after the solve (Koshizuka & Oka; prevents tensile "

@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from .gradient_corrected import DEGENERATE as _DEGENERATE
 from .kinds import DUMMY, FLUID
 
 
@@ -94,3 +95,27 @@ def block_sweep_order(n, nblock, forward=True):
     blocks = [np.arange(k * n // nblock, (k + 1) * n // nblock) for k in range(nblock)]
     rows = np.concatenate([blocks[k] for k in range(0, nblock, 2)] + [blocks[k] for k in range(1, nblock, 2)])
     return rows if forward else rows[::-1]
+
+
+def gradient_corrected(x, z, p, p_hat, kind, re, dim_over_n0, stab=1.0):
+    """Twin of kernels.gradient_corrected.gradient_corrected (same formula)."""
+    dx = x[None, :] - x[:, None]
+    dz = z[None, :] - z[:, None]
+    r = np.hypot(dx, dz)
+    with np.errstate(divide="ignore"):
+        w = np.where((r > 0) & (r < re), re / np.where(r > 0, r, 1.0) - 1.0, 0.0)
+    a = w / np.where(r > 0, r * r, 1.0) * (kind[None, :] != DUMMY)
+    n0 = 2.0 / dim_over_n0
+    coefm = p[None, :] - p[:, None] + stab * (p[:, None] - p_hat[:, None])
+    s = np.stack([(coefm * a * dx).sum(1), (coefm * a * dz).sum(1)], -1)
+    M = np.empty((len(x), 2, 2))
+    M[:, 0, 0] = (a * dx * dx).sum(1)
+    M[:, 0, 1] = M[:, 1, 0] = (a * dx * dz).sum(1)
+    M[:, 1, 1] = (a * dz * dz).sum(1)
+    M /= n0
+    det = np.linalg.det(M)
+    ok = det > _DEGENERATE * np.trace(M, axis1=1, axis2=2) ** 2
+    C = np.where(ok[:, None, None], np.linalg.inv(np.where(ok[:, None, None], M, np.eye(2))), 2.0 * np.eye(2))
+    g = np.einsum("nab,nb->na", C, s) / n0
+    fl = kind == FLUID
+    return np.where(fl, g[:, 0], 0.0), np.where(fl, g[:, 1], 0.0)

@@ -3,8 +3,9 @@ the MPS numerics, and say why in the commit).  usage: python tests/regression/re
 
 Each case is a tiny scene (a few hundred particles, ~100 steps) built from a case file with a coarse spacing and a
 short duration; its answer is the probe time series plus the final particle state (sorted by permanent id).  The
-variants cover every selectable part of the step: the defaults (mixed source, antisymmetric gradient, collision,
-viscosity), and the alternatives (standard source, standard gradient, weak compressibility, no clamp).
+variants cover every selectable part of the step: the defaults (mixed source, corrected gradient, collision,
+viscosity), the alternatives (standard source, standard gradient, weak compressibility, no clamp) and the
+antisymmetric gradient (the default before 2026-12-12).
 """
 
 from pathlib import Path
@@ -59,13 +60,19 @@ def dam_break_alternatives():
                       collision=None))
 
 
+def dam_break_antisymmetric():
+    """The defaults with the antisymmetric (CMPS-type) gradient, the default before 2026-12-12."""
+    return _run(_near("dam_break.yaml", particle_spacing_m=0.0146, duration_s=0.1, probe_interval_s=0.01,
+                      pressure={"gradient": "antisymmetric"}))
+
+
 def hydrostatic_defaults():
     """The hydrostatic tank at d0 = 0.025 m (240 fluid particles), 0.2 s."""
     return _run(_near("hydrostatic_tank.yaml", particle_spacing_m=0.025, duration_s=0.2, probe_interval_s=0.02))
 
 
 CASES_FN = {"mps_dam_break_defaults": dam_break_defaults, "mps_dam_break_alternatives": dam_break_alternatives,
-            "mps_hydrostatic_defaults": hydrostatic_defaults}
+            "mps_dam_break_antisymmetric": dam_break_antisymmetric, "mps_hydrostatic_defaults": hydrostatic_defaults}
 
 
 def main():

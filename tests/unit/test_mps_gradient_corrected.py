@@ -12,32 +12,9 @@ from mps.kernels import neighbours as kn
 from mps.kernels.density import lattice_constants
 from mps.kernels.gradient_corrected import DEGENERATE, gradient_corrected
 from mps.kernels.kinds import DUMMY, FLUID, WALL
+from mps.kernels.reference import gradient_corrected as reference
 
 RE = 3.1
-
-
-def reference(x, z, p, p_hat, kind, re, dim_over_n0, stab=1.0):
-    """Slow numpy twin (all pairs, no neighbour list) of ``gradient_corrected``, same formula."""
-    dx = x[None, :] - x[:, None]
-    dz = z[None, :] - z[:, None]
-    r = np.hypot(dx, dz)
-    with np.errstate(divide="ignore"):
-        w = np.where((r > 0) & (r < re), re / np.where(r > 0, r, 1.0) - 1.0, 0.0)
-    a = w / np.where(r > 0, r * r, 1.0) * (kind[None, :] != DUMMY)
-    n0 = 2.0 / dim_over_n0
-    coefm = p[None, :] - p[:, None] + stab * (p[:, None] - p_hat[:, None])
-    s = np.stack([(coefm * a * dx).sum(1), (coefm * a * dz).sum(1)], -1)
-    M = np.empty((len(x), 2, 2))
-    M[:, 0, 0] = (a * dx * dx).sum(1)
-    M[:, 0, 1] = M[:, 1, 0] = (a * dx * dz).sum(1)
-    M[:, 1, 1] = (a * dz * dz).sum(1)
-    M /= n0
-    det = np.linalg.det(M)
-    ok = det > DEGENERATE * np.trace(M, axis1=1, axis2=2) ** 2
-    C = np.where(ok[:, None, None], np.linalg.inv(np.where(ok[:, None, None], M, np.eye(2))), 2.0 * np.eye(2))
-    g = np.einsum("nab,nb->na", C, s) / n0
-    fl = kind == FLUID
-    return np.where(fl, g[:, 0], 0.0), np.where(fl, g[:, 1], 0.0)
 
 
 def _lists(x, z, h):
