@@ -8,6 +8,9 @@ shape, A(t) = sum u_i phi_i / sum phi_i^2 with phi = sin(kx) cosh(kz), whose pea
 amplitude ratio per period.  Physical damping (nu = 1e-6 m^2/s, boundary layers included) is below 0.1 % per
 period, so everything measured is numerical.
 
+Since 2026-12-12 the default gradient is the corrected one (README "Near-field defaults"): 0.937 per period and
+a period 2.0 % short in this test (2 periods, 2 638 steps).  The rest of this paragraph is the antisymmetric era.
+
 Our target (not from an issue): at most 5 % amplitude loss per period at h/d0 = 15.  NOT MET -- measured with
 ``python -m pytest -s tests/validation/test_mps_standing_wave.py`` (2 periods): see MEASURED.  Both gradient
 models damp: in 3-period runs (tools of this test, d0 = 0.02 m) the antisymmetric default kept 0.64 of the
@@ -35,8 +38,8 @@ OMEGA = np.sqrt(G * K * np.tanh(K * H))
 T_LIN = 2 * np.pi / OMEGA
 PERIODS = 2
 TARGET = 0.95
-MEASURED = 0.636  # amplitude ratio per period, antisymmetric default, this test (2 periods)
-GUARD = 0.55
+MEASURED = 0.937  # amplitude ratio per period, corrected-gradient default, this test (2 periods); 0.636 antisymmetric
+GUARD = 0.85  # the measured level less the spread of dt perturbations (+-0.05, benchmarks/mps_standing_wave_study.py)
 
 
 def scene() -> NearField:
@@ -87,7 +90,8 @@ def test_first_mode_oscillates(mode):
     assert np.count_nonzero(m.particles.kind == FLUID) == m.n_fluid0
 
 
-@pytest.mark.xfail(strict=True, reason="period measured 7.3 % shorter than linear theory (1.223 s vs 1.319 s)")
+@pytest.mark.xfail(strict=True, reason="period measured 2.0 % shorter than linear theory (1.292 s vs 1.319 s; "
+                                       "7.3 % with the antisymmetric gradient)")
 def test_period_target(mode):
     _, t_sim, _ = mode
     assert abs(t_sim / T_LIN - 1) < 0.02  # ka = 0.09: the nonlinear correction of the period is ~0.5 %
@@ -98,8 +102,8 @@ def test_damping_guard(mode):
     assert ratio > GUARD  # regression guard at the measured level, not a target
 
 
-@pytest.mark.xfail(strict=True, reason="numerical damping: measured ~0.64 amplitude ratio per period at h/d0 = 15 "
-                                       "(target 0.95)")
+@pytest.mark.xfail(strict=True, reason="numerical damping: measured 0.937 amplitude ratio per period at h/d0 = 15 "
+                                       "(target 0.95; 0.64 with the antisymmetric gradient)")
 def test_damping_target(mode):
     ratio, _, _ = mode
     assert ratio >= TARGET
