@@ -20,15 +20,20 @@ Peer (issue 2): DualSPHysics 5.0 CPU, 2 threads, spacing 0.01 m: 316 s of wall t
 
 from __future__ import annotations
 
-import argparse
-import time
-from pathlib import Path
+import os
 
-import numpy as np
+# an idle box: let numba's OpenMP threads spin briefly between parallel regions (mps/__init__.py has the numbers)
+os.environ.setdefault("GOMP_SPINCOUNT", "20000")
 
-from mps.errors import Diverged
-from mps.model import MPSModel
-from mps.options import NearField
+import argparse  # noqa: E402
+import time  # noqa: E402
+from pathlib import Path  # noqa: E402
+
+import numpy as np  # noqa: E402
+
+from mps.errors import Diverged  # noqa: E402
+from mps.model import MPSModel  # noqa: E402
+from mps.options import NearField  # noqa: E402
 
 DATA = Path(__file__).resolve().parents[1] / "tests" / "data" / "martin_moyce_1952"
 MM_FILES = ("pysph_mm_n2_2_a2.25in.csv", "pysph_mm_n2_2_a1.125in.csv")

@@ -18,12 +18,16 @@ Target (issue 4): the default case <= 10 minutes end to end on 2 cores.  Not a t
 
 from __future__ import annotations
 
-import argparse
 import os
-import sys
-import tempfile
-import time
-from pathlib import Path
+
+# an idle box: let numba's OpenMP threads spin briefly between parallel regions (mps/__init__.py has the numbers)
+os.environ.setdefault("GOMP_SPINCOUNT", "20000")
+
+import argparse  # noqa: E402
+import sys  # noqa: E402
+import tempfile  # noqa: E402
+import time  # noqa: E402
+from pathlib import Path  # noqa: E402
 
 ROOT = Path(__file__).resolve().parent.parent
 
