@@ -306,11 +306,15 @@ def run_wave(sets: list[str], periods: int, d0: float, energy: bool, a: float = 
     return line
 
 
-def run_hydrostatic(sets: list[str], gradient: str | None = None) -> str:
+def run_case(case, sets: list[str], gradient: str | None = None, snapshots: bool = True):
+    """A case file's near field with the overrides (and a script-level gradient variant), run to its end or to
+    a divergence: (model, options, wall time [s], status)."""
     from coupling.scene import load_scene
 
-    sc, _ = load_scene(HYDRO_CASE)
+    sc, _ = load_scene(case)
     d = sc.near_field.model_dump(mode="json", exclude_unset=True)
+    if not snapshots:
+        d["snapshot_interval_s"] = None
     nf = NearField.model_validate(apply_overrides(d, sets))
     m = MPSModel(nf)
     if gradient:
@@ -322,7 +326,11 @@ def run_hydrostatic(sets: list[str], gradient: str | None = None) -> str:
             m.step()
     except Diverged as e:
         status = f"DIVERGED at t={m.t:.3f}: {str(e)[:80]}"
-    wall = time.perf_counter() - c
+    return m, nf, time.perf_counter() - c, status
+
+
+def run_hydrostatic(sets: list[str], gradient: str | None = None) -> str:
+    m, nf, wall, status = run_case(HYDRO_CASE, sets, gradient)
     ds = m.probes_dataset()
     h = nf.fluid_regions[0].box_m[3]
     rgh = nf.fluid.density_kg_m3 * nf.fluid.gravity_m_s2 * h
@@ -336,24 +344,9 @@ def run_hydrostatic(sets: list[str], gradient: str | None = None) -> str:
 def run_dam_break(sets: list[str], gradient: str | None = None) -> str:
     """cases/dam_break.yaml (0.6 s: surge, run-up on the far wall, spray) with the same overrides: the front error
     of tests/validation/test_mps_dam_break.py (T <= 3) and whether the violent part runs through."""
-    from coupling.scene import load_scene
     from tests.validation.test_mps_dam_break import CASE, MM_FILES, mm_points, rms_rel_error
 
-    sc, _ = load_scene(CASE)
-    d = sc.near_field.model_dump(mode="json", exclude_unset=True)
-    d["snapshot_interval_s"] = None
-    nf = NearField.model_validate(apply_overrides(d, sets))
-    m = MPSModel(nf)
-    if gradient:
-        m.gradient = make_gradient(gradient)
-    c = time.perf_counter()
-    status = "ok"
-    try:
-        while m.t < m.t_end:
-            m.step()
-    except Diverged as e:
-        status = f"DIVERGED at t={m.t:.3f}: {str(e)[:80]}"
-    wall = time.perf_counter() - c
+    m, nf, wall, status = run_case(CASE, sets, gradient, snapshots=False)
     ds = m.probes_dataset()
     L = nf.fluid_regions[0].box_m[1] - nf.fluid_regions[0].box_m[0]
     T = ds.time.values * np.sqrt(2 * nf.fluid.gravity_m_s2 / L)

@@ -99,11 +99,7 @@ def block_sweep_order(n, nblock, forward=True):
 
 def gradient_corrected(x, z, p, p_hat, kind, re, dim_over_n0, stab=1.0):
     """Twin of kernels.gradient_corrected.gradient_corrected (same formula)."""
-    dx = x[None, :] - x[:, None]
-    dz = z[None, :] - z[:, None]
-    r = np.hypot(dx, dz)
-    with np.errstate(divide="ignore"):
-        w = np.where((r > 0) & (r < re), re / np.where(r > 0, r, 1.0) - 1.0, 0.0)
+    dx, dz, r, w = _pairs(x, z, re)
     a = w / np.where(r > 0, r * r, 1.0) * (kind[None, :] != DUMMY)
     n0 = 2.0 / dim_over_n0
     coefm = p[None, :] - p[:, None] + stab * (p[:, None] - p_hat[:, None])
