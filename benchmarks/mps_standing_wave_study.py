@@ -25,7 +25,7 @@ cases/dam_break.yaml (0.6 s) and prints the front error of tests/validation/test
 the CI nest of tests/validation/test_coupling_nest_mps.py (flexible wall) and prints H_mps/H_far at 1 L and 2 L;
 ``--gradient-error`` prints how far eq 13 is off for a hydrostatic field on the wave's particles (run_gradient_error).
 ``--gradient`` swaps in a gradient variant at script level (make_gradient; ``corr:s`` is the numba kernel of
-mps/kernels/gradient_corrected.py, which the options do not offer yet).
+mps/kernels/gradient_corrected.py with stabiliser weight s, ``corr0:s`` its first form, measured below).
 
     NUMBA_NUM_THREADS=1 python benchmarks/mps_standing_wave_study.py
     NUMBA_NUM_THREADS=1 python benchmarks/mps_standing_wave_study.py --set pressure.gradient=standard \\
@@ -50,6 +50,19 @@ to this particle system):
   CI nest (flexible, H_mps/H_far at 1 L, 2 L): defaults 0.542, 0.393; standard 0.571, 0.485; corr:1 0.865, 0.666;
   corr:1 + beta 0.95 0.887, 0.756 (with dt_max 1.9 ms a particle left the top at 5.58 s); corr:0.5 + beta 0.95
   0.955, 0.901 (perturbed: 0.83-0.96, 0.78-0.84).
+
+Measured 2026-12-16 (two threads, one run at a time; "corr:1" etc. above are the first form, corr0): the first
+form lost a particle in cases/dam_break.yaml (far wall, t = 0.594 s) and in cases/harbour.yaml (paddle-floor
+corner, t = 5.6 s: a particle settled half a spacing from both walls, n = 1.4 n0, then was dragged into the
+floor).  Variants (A: repulsion weight inside C_i, B: outside, as eq 13's; f: eigenvalue floor of M_i in units
+of 1/D; standing wave R, T/T_lin | hydrostatic | dam break 0.6 s | harbour 90 s):
+  A 1, no floor: 0.934, 0.973 | - | diverged 0.594 s | diverged 5.55 s
+  A 1, f 0.25: 0.944, 0.987 | - | ok, 0.167 | diverged 5.6 s;   A 1, f 0.1 / 0.4 / 0.5 / 0.7: R 0.919 / 0.927 /
+  0.920 / 0.878 (R scatters +-0.03 between neighbouring settings: p[n+2]/p[n] itself spans 0.90-0.98)
+  B 1, no floor: - | - | diverged 0.256 s | -;  B 1, f 0.5: - | - | - | diverged 5.6 s;  A 1 + B 1, f 0.5:
+  0.994 | 0.9831, 0.0029 | diverged 0.256 s | ok (q_crest 0.094)
+  B 2, f 0.5 (the default since): 0.953, 0.972 | 0.9836, 0.0032 | ok, 0.166 / 0.152 | ok (q_crest 0.065)
+  B 2, f 0.25: - | - | diverged 0.252 s | ok (q_crest 0.058)
 
 Values of ``--set key=value`` are read as YAML (null, true, 0.95, standard); keys are dotted paths into the
 ``near_field`` options (mps/options.py).
@@ -183,9 +196,11 @@ def make_gradient(name: str):
     * ``stab:s``: (D/n0) sum_j (p_j - p_i + s (p_i - p_hat_i)) r_ij w / r^2 -- s = 1 is the standard gradient
       (seed eq 13), s = 0 the plain difference gradient without Koshizuka's p_hat stabiliser;
     * ``anti:s``: (D/n0) sum_j (p_j - p_i + s 2 p_i) r_ij w / r^2 -- s = 1 is the antisymmetric default;
-    * ``corr:s``: (1/n0) sum_j (p_j - p_i + s (p_i - p_hat_i)) C_i r_ij w / r^2 with the corrective matrix
+    * ``corr:s``: the options' corrected gradient (numba kernel, repulsion s outside C_i, eigenvalue floor 0.5);
+    * ``corr0:s``: its first form (2026-12-12, the "corr:s" of the measurements before 2026-12-16):
+      (1/n0) sum_j (p_j - p_i + s (p_i - p_hat_i)) C_i r_ij w / r^2 with the corrective matrix
       C_i = [(1/n0) sum_j w r_ij r_ij^T / r^2]^-1 (first-order consistent; = D I on the full lattice);
-    * ``csurf:s`` / ``cint:s``: ``corr:s`` only where the gradient's own neighbourhood is short
+    * ``csurf:s`` / ``cint:s``: ``corr0:s`` only where the gradient's own neighbourhood is short
       (sum_j w < 0.97 n0: the free-surface rows) / only where it is full, ``stab:s`` elsewhere.
     """
     kind_, _, sval = name.partition(":")
@@ -207,7 +222,7 @@ def make_gradient(name: str):
         gz = np.bincount(i, f * dz, minlength=n)
         if kind_ in ("stab", "anti"):
             return dim_over_n0 * gx, dim_over_n0 * gz
-        if kind_ not in ("corr", "csurf", "cint"):
+        if kind_ not in ("corr0", "csurf", "cint"):
             raise ValueError(f"unknown gradient variant {name}")
         n0 = 2.0 / dim_over_n0
         mxx = np.bincount(i, w * dx * dx / r2, minlength=n) / n0
@@ -215,7 +230,7 @@ def make_gradient(name: str):
         mzz = np.bincount(i, w * dz * dz / r2, minlength=n) / n0
         det = mxx * mzz - mxz**2
         ok = det > 1e-6 * (mxx + mzz) ** 2  # a degenerate neighbourhood (a lone pair) keeps D I
-        if kind_ != "corr":
+        if kind_ != "corr0":
             short = np.bincount(i, w, minlength=n) < 0.97 * n0
             ok &= short if kind_ == "csurf" else ~short
         det = np.where(ok, det, 1.0)

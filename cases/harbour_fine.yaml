@@ -69,10 +69,6 @@ near_field:
     - {kind: gauge, name: g_wall, x_m: 47.0, still_water_level_m: 5.4}
     - {kind: count, name: n_fluid}
   numerics: {dt_max_s: 0.004}
-  # the default corrected gradient (README "Near-field defaults") lost a fluid particle under the paddle here
-  # (harbour.yaml, t = 5.55 s: escaped at x = -1.20, z = -0.15 m, the floor below the paddle's back face); until
-  # that is understood this case keeps the antisymmetric gradient, which runs the case through but damps waves
-  pressure: {gradient: antisymmetric}
   probe_interval_s: 0.05
   snapshot_interval_s: 30.0
 output: {}

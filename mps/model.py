@@ -157,8 +157,8 @@ class MPSModel:
         self.source = StandardSource(ps.relaxation) if ps.source == "standard" else MixedSource(ps.mixed_gamma)
         self.gradient = _GRADIENTS[ps.gradient]
         if ps.gradient == "corrected":
-            stab = ps.corrected_stabiliser
-            self.gradient = lambda *args: gradient_corrected(*args, stab)
+            stab, floor = ps.corrected_stabiliser, ps.corrected_eigen_floor
+            self.gradient = lambda *args: gradient_corrected(*args, stab, floor)
         self.sound_speed = ps.weak_compressibility.sound_speed_m_s if ps.weak_compressibility else None
         self.clamp_negative = ps.clamp_negative
         self.collision = opt.collision

@@ -112,8 +112,11 @@ class Pressure(_Strict):
                                  "eq 13 with p_hat = min p_j; antisymmetric: momentum-conserving pair form (the "
                                  "idea of Khayyer & Gotoh's CMPS)")
     corrected_stabiliser: float = Field(
-        1.0, ge=0, le=1, description="weight s of Koshizuka's p_hat term in the corrected gradient: "
-                                      "p_j - p_i + s (p_i - p_hat_i) (1: eq 13's p_j - p_hat_i)")
+        2.0, ge=0, le=4, description="weight s of Koshizuka's repulsion (D/n0) sum_j (p_i - p_hat_i) r w / r^2, "
+                                      "added outside the corrective matrix (1: eq 13's; 0: none)")
+    corrected_eigen_floor: float = Field(
+        0.5, gt=0, le=1, description="floor f of the corrective matrix' eigenvalues, in units of the full "
+                                      "lattice's 1/D: the correction amplifies eq 13 at most 1/f times")
     weak_compressibility: WeakCompressibility | None = None
     clamp_negative: bool = Field(
         True, description="set negative pressures to zero after the solve (Koshizuka & Oka; prevents tensile "

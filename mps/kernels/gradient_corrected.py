@@ -8,8 +8,8 @@ hydrostatic gradient rho g seen through the sheared neighbourhood gives a horizo
 displacement: a spurious lattice stiffness (the period comes out 8 % short) that also damps the wave; at the free
 surface rows the truncated neighbourhood under-estimates the gradient.  The corrective matrix removes both.
 
-The kernel has the signature of ``mps.kernels.gradient.gradient_standard`` (plus an optional stabiliser weight),
-so the model can select it like the other gradient models.
+The kernel has the signature of ``mps.kernels.gradient.gradient_standard`` (plus the stabiliser weight and the
+eigenvalue floor), so the model can select it like the other gradient models.
 """
 
 from __future__ import annotations
@@ -20,34 +20,48 @@ import numpy as np
 from .density import weight
 from .kinds import DUMMY, FLUID
 
-DEGENERATE = 1.0e-6  # det M <= DEGENERATE * tr(M)^2: the neighbourhood does not span the plane
+EIGEN_FLOOR = 0.5  # default f: the eigenvalues of M_i are floored at f / D (C_i at most D / f = 2x eq 13's D)
+STABILISER = 2.0  # default s: twice Koshizuka's p_hat repulsion, uncorrected
 
 
 @nb.njit(cache=True, parallel=True)
-def gradient_corrected(x, z, p, p_hat, kind, ptr, nbr, re, dim_over_n0, stab=1.0):
+def gradient_corrected(x, z, p, p_hat, kind, ptr, nbr, re, dim_over_n0, stab=STABILISER, eig_floor=EIGEN_FLOOR):
     """Corrected gradient, fluid i, non-dummy j with 0 < |r_ij| < r_e:
 
-        [grad p]_i = (1/n0) C_i sum_j (p_j - p_i + s (p_i - p_hat_i)) r_ij / |r_ij|^2 w(|r_ij|),
-        C_i = M_i^-1,  M_i = (1/n0) sum_j w(|r_ij|) r_ij r_ij^T / |r_ij|^2,
+        [grad p]_i = (1/n0) C_i sum_j (p_j - p_i) r_ij / |r_ij|^2 w(|r_ij|)                 (consistent part)
+                   + s (D/n0) sum_j (p_i - p_hat_i) r_ij / |r_ij|^2 w(|r_ij|)              (repulsion, eq 13's)
+        M_i = (1/n0) sum_j w(|r_ij|) r_ij r_ij^T / |r_ij|^2 = sum_k lambda_k v_k v_k^T,
+        C_i = sum_k v_k v_k^T / max(lambda_k, f / D),
 
-    with s = ``stab`` (s = 1: p_j - p_hat_i as in seed eq 13; s = 0: no Koshizuka stabiliser) and n0 = D /
-    ``dim_over_n0``.  On the full square lattice M_i = I/D, so C_i = D I and this is eq 13 exactly; on any
-    neighbourhood that spans the plane the s = 0 part is exact for linear fields.  A degenerate neighbourhood
-    (det M_i <= 1e-6 tr(M_i)^2: a lone pair, a particle with no neighbour) keeps C_i = D I (eq 13)."""
+    s = ``stab``, f = ``eig_floor`` (0 < f <= 1), n0 = D / ``dim_over_n0``.  On the full square lattice
+    M_i = I/D, so C_i = D I and the consistent part is seed eq 13 with p_j - p_i; the repulsion vanishes there
+    by symmetry, so the whole operator is eq 13 for any s.  Where every eigenvalue of M_i is above f/D (the
+    interior, the free-surface rows, a sheared or disordered lattice) the consistent part is exact for linear
+    fields.
+
+    Why the repulsion sits outside C_i and the floor (measured, README "Near-field defaults"): with
+    p_j - p_hat_i inside C_i (the first version), a particle could settle half a spacing from a wall (in the gap
+    of the wall lattice at a paddle-floor corner: the corrected consistent part balances gravity in any
+    configuration, and C_i < D I in the compressed corner weakened eq 13's push) and was then dragged through
+    the floor by the moving paddle (cases/harbour.yaml, t = 5.6 s); without a floor, a near-degenerate
+    neighbourhood (spray, a jet's tip at the wall) amplified the gradient without bound and a particle left
+    through the far wall of cases/dam_break.yaml at t = 0.59 s."""
     n = x.shape[0]
     gx = np.zeros(n)
     gz = np.zeros(n)
     dim = 2.0
     n0 = dim / dim_over_n0
+    fl = eig_floor / dim
     for i in nb.prange(n):
         if kind[i] != FLUID:
             continue
         sx = 0.0
         sz = 0.0
+        ux = 0.0
+        uz = 0.0
         mxx = 0.0
         mxz = 0.0
         mzz = 0.0
-        base = p[i] - stab * (p[i] - p_hat[i])  # p_j - base = p_j - p_i + s (p_i - p_hat_i)
         for k in range(ptr[i], ptr[i + 1]):
             j = nbr[k]
             if kind[j] == DUMMY:
@@ -58,25 +72,44 @@ def gradient_corrected(x, z, p, p_hat, kind, ptr, nbr, re, dim_over_n0, stab=1.0
             wij = weight(np.sqrt(r2), re)
             if wij > 0.0:
                 a = wij / r2
-                f = (p[j] - base) * a
+                f = (p[j] - p[i]) * a
                 sx += f * dx
                 sz += f * dz
+                ux += a * dx
+                uz += a * dz
                 mxx += a * dx * dx
                 mxz += a * dx * dz
                 mzz += a * dz * dz
         mxx /= n0
         mxz /= n0
         mzz /= n0
-        det = mxx * mzz - mxz * mxz
-        tr = mxx + mzz
-        if det > DEGENERATE * tr * tr:
-            cxx = mzz / det
-            cxz = -mxz / det
-            czz = mxx / det
-        else:
-            cxx = dim
-            cxz = 0.0
-            czz = dim
-        gx[i] = (cxx * sx + cxz * sz) / n0
-        gz[i] = (cxz * sx + czz * sz) / n0
+        # eigen-decomposition of the symmetric 2x2 M_i, eigenvalues floored at f/D
+        hm = 0.5 * (mxx + mzz)
+        hd = np.sqrt(0.25 * (mxx - mzz) ** 2 + mxz * mxz)
+        l1 = hm + hd
+        vx = 1.0
+        vz = 0.0
+        if hd > 1.0e-12 * hm:
+            ax_ = mxz
+            az_ = l1 - mxx
+            bx_ = l1 - mzz
+            bz_ = mxz
+            na = ax_ * ax_ + az_ * az_
+            nb_ = bx_ * bx_ + bz_ * bz_
+            if na >= nb_:
+                vn = np.sqrt(na)
+                vx = ax_ / vn
+                vz = az_ / vn
+            else:
+                vn = np.sqrt(nb_)
+                vx = bx_ / vn
+                vz = bz_ / vn
+        c1 = 1.0 / max(l1, fl)
+        c2 = 1.0 / max(hm - hd, fl)
+        cxx = c1 * vx * vx + c2 * vz * vz
+        cxz = (c1 - c2) * vx * vz
+        czz = c1 * vz * vz + c2 * vx * vx
+        rep = stab * dim * (p[i] - p_hat[i])
+        gx[i] = (cxx * sx + cxz * sz + rep * ux) / n0
+        gz[i] = (cxz * sx + czz * sz + rep * uz) / n0
     return gx, gz

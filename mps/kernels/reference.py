@@ -7,7 +7,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from .gradient_corrected import DEGENERATE as _DEGENERATE
+from .gradient_corrected import EIGEN_FLOOR as _EIGEN_FLOOR
+from .gradient_corrected import STABILISER as _STABILISER
 from .kinds import DUMMY, FLUID
 
 
@@ -97,21 +98,21 @@ def block_sweep_order(n, nblock, forward=True):
     return rows if forward else rows[::-1]
 
 
-def gradient_corrected(x, z, p, p_hat, kind, re, dim_over_n0, stab=1.0):
-    """Twin of kernels.gradient_corrected.gradient_corrected (same formula)."""
+def gradient_corrected(x, z, p, p_hat, kind, re, dim_over_n0, stab=_STABILISER, eig_floor=_EIGEN_FLOOR):
+    """Twin of kernels.gradient_corrected.gradient_corrected (same formula; C_i through numpy's eigh)."""
     dx, dz, r, w = _pairs(x, z, re)
     a = w / np.where(r > 0, r * r, 1.0) * (kind[None, :] != DUMMY)
     n0 = 2.0 / dim_over_n0
-    coefm = p[None, :] - p[:, None] + stab * (p[:, None] - p_hat[:, None])
-    s = np.stack([(coefm * a * dx).sum(1), (coefm * a * dz).sum(1)], -1)
+    dp = p[None, :] - p[:, None]
+    s = np.stack([(dp * a * dx).sum(1), (dp * a * dz).sum(1)], -1)
+    u = np.stack([(a * dx).sum(1), (a * dz).sum(1)], -1)
     M = np.empty((len(x), 2, 2))
     M[:, 0, 0] = (a * dx * dx).sum(1)
     M[:, 0, 1] = M[:, 1, 0] = (a * dx * dz).sum(1)
     M[:, 1, 1] = (a * dz * dz).sum(1)
     M /= n0
-    det = np.linalg.det(M)
-    ok = det > _DEGENERATE * np.trace(M, axis1=1, axis2=2) ** 2
-    C = np.where(ok[:, None, None], np.linalg.inv(np.where(ok[:, None, None], M, np.eye(2))), 2.0 * np.eye(2))
-    g = np.einsum("nab,nb->na", C, s) / n0
+    lam, V = np.linalg.eigh(M)
+    C = np.einsum("nak,nk,nbk->nab", V, 1.0 / np.maximum(lam, eig_floor / 2.0), V)
+    g = (np.einsum("nab,nb->na", C, s) + stab * 2.0 * (p - p_hat)[:, None] * u) / n0
     fl = kind == FLUID
     return np.where(fl, g[:, 0], 0.0), np.where(fl, g[:, 1], 0.0)

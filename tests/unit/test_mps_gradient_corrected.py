@@ -1,6 +1,6 @@
-"""The corrected gradient kernel (mps/kernels/gradient_corrected.py): equal to its all-pairs numpy twin on a
-disordered cloud with walls and dummies, eq 13 on the full lattice, exact for linear fields where eq 13 is not
-(a sheared lattice, the free-surface rows)."""
+"""The corrected gradient kernel (mps/kernels/gradient_corrected.py): equal to its all-pairs numpy twin (C_i by
+numpy's eigh) on a disordered cloud with walls and dummies, eq 13 on the full lattice, exact for linear fields
+where eq 13 is not (a sheared lattice, the free-surface rows), bounded on a degenerate neighbourhood."""
 
 from __future__ import annotations
 
@@ -10,7 +10,7 @@ import pytest
 from mps.kernels import gradient as kg
 from mps.kernels import neighbours as kn
 from mps.kernels.density import lattice_constants
-from mps.kernels.gradient_corrected import DEGENERATE, gradient_corrected
+from mps.kernels.gradient_corrected import EIGEN_FLOOR, STABILISER, gradient_corrected
 from mps.kernels.kinds import DUMMY, FLUID, WALL
 from mps.kernels.reference import gradient_corrected as reference
 
@@ -49,20 +49,24 @@ def cloud():
     return dict(x=x, z=z, kind=kind, ptr=ptr, nbr=nbr, p=p)
 
 
-@pytest.mark.parametrize("stab", [1.0, 0.5, 0.0])
-def test_equals_numpy_twin(cloud, stab):
+@pytest.mark.parametrize("stab, floor", [(2.0, 0.5), (1.0, 0.5), (0.0, 0.5), (2.0, 0.05), (2.0, 1.0)])
+def test_equals_numpy_twin(cloud, stab, floor):
     c = cloud
     ph = kg.pressure_min(c["x"], c["z"], c["p"], c["kind"], c["ptr"], c["nbr"], RE)
-    got = gradient_corrected(c["x"], c["z"], c["p"], ph, c["kind"], c["ptr"], c["nbr"], RE, 0.4, stab)
-    want = reference(c["x"], c["z"], c["p"], ph, c["kind"], RE, 0.4, stab)
+    got = gradient_corrected(c["x"], c["z"], c["p"], ph, c["kind"], c["ptr"], c["nbr"], RE, 0.4, stab, floor)
+    want = reference(c["x"], c["z"], c["p"], ph, c["kind"], RE, 0.4, stab, floor)
     np.testing.assert_allclose(got, want, rtol=1e-10, atol=1e-10)
+    if floor == 1.0:  # every eigenvalue below the full lattice's 1/D is floored: the disordered cloud feels it
+        other = gradient_corrected(c["x"], c["z"], c["p"], ph, c["kind"], c["ptr"], c["nbr"], RE, 0.4, stab, 0.05)
+        assert np.abs(other[1] - got[1]).max() > 1e-3 * np.abs(got[1]).max()
 
 
-def test_default_stabiliser_is_one(cloud):
+def test_defaults_are_the_documented_ones(cloud):
     c = cloud
+    assert (STABILISER, EIGEN_FLOOR) == (2.0, 0.5)
     ph = kg.pressure_min(c["x"], c["z"], c["p"], c["kind"], c["ptr"], c["nbr"], RE)
     a = gradient_corrected(c["x"], c["z"], c["p"], ph, c["kind"], c["ptr"], c["nbr"], RE, 0.4)
-    b = gradient_corrected(c["x"], c["z"], c["p"], ph, c["kind"], c["ptr"], c["nbr"], RE, 0.4, 1.0)
+    b = gradient_corrected(c["x"], c["z"], c["p"], ph, c["kind"], c["ptr"], c["nbr"], RE, 0.4, 2.0, 0.5)
     np.testing.assert_array_equal(a[0], b[0])
     np.testing.assert_array_equal(a[1], b[1])
 
@@ -83,12 +87,13 @@ def _setup(shear=0.0, jitter=0.0):
     return x, z, kind, ptr, nbr, 2.0 / n0, inner, top
 
 
-def test_is_eq13_on_the_full_lattice():
-    """C_i = D I on the full square lattice: the corrected gradient equals seed eq 13 for any p there."""
+@pytest.mark.parametrize("stab", [1.0, 2.0])
+def test_is_eq13_on_the_full_lattice(stab):
+    """C_i = D I on the full square lattice and sum_j r_ij w / r^2 = 0 there: eq 13 for any p and any s."""
     x, z, kind, ptr, nbr, dn0, inner, _ = _setup()
     p = np.random.default_rng(3).uniform(0, 5, x.shape)
     ph = kg.pressure_min(x, z, p, kind, ptr, nbr, RE)
-    a = gradient_corrected(x, z, p, ph, kind, ptr, nbr, RE, dn0)
+    a = gradient_corrected(x, z, p, ph, kind, ptr, nbr, RE, dn0, stab)
     b = kg.gradient_standard(x, z, p, ph, kind, ptr, nbr, RE, dn0)
     np.testing.assert_allclose(a[0][inner], b[0][inner], rtol=1e-12, atol=1e-12)
     np.testing.assert_allclose(a[1][inner], b[1][inner], rtol=1e-12, atol=1e-12)
@@ -96,12 +101,14 @@ def test_is_eq13_on_the_full_lattice():
 
 @pytest.mark.parametrize("shear, jitter", [(0.0, 0.0), (0.15, 0.0), (0.0, 0.1)])
 def test_linear_field_exact_where_eq13_is_not(shear, jitter):
-    """p = 3 x - 7 z (s = 0): exact at every particle with a spanning neighbourhood, the top rows, a sheared
-    and a disordered lattice included.  Eq 13 without stabiliser (p_hat = p) misses the top rows by a factor,
-    and on a lattice disordered by +-0.1 d0 its interior gradient is off by up to 0.58 (rms 0.21) of 7.6."""
+    """p = 3 x - 7 z (p_hat = p: no repulsion), floor 0.05: exact at every particle, the top rows, a sheared and a
+    disordered lattice included.  Eq 13 without stabiliser misses the top rows by a factor, and on a lattice
+    disordered by +-0.1 d0 its interior gradient is off by up to 0.58 (rms 0.21) of 7.6.  (With the default
+    floor 0.5 the interior stays exact, but the outermost row's normal eigenvalue is just under 0.25 = f/D on the
+    sheared / disordered lattice, so there the correction is capped: error up to 0.044 / 0.93 of 7.6.)"""
     x, z, kind, ptr, nbr, dn0, inner, top = _setup(shear, jitter)
     p = 3.0 * x - 7.0 * z
-    gx, gz = gradient_corrected(x, z, p, p, kind, ptr, nbr, RE, dn0, 0.0)
+    gx, gz = gradient_corrected(x, z, p, p, kind, ptr, nbr, RE, dn0, 0.0, 0.05)
     sel = inner | top
     assert inner.sum() > 100 and top.sum() > 20
     np.testing.assert_allclose(gx[sel], 3.0, rtol=0, atol=1e-9)
@@ -112,14 +119,15 @@ def test_linear_field_exact_where_eq13_is_not(shear, jitter):
         assert np.abs(sx[inner] - 3.0).max() > 0.3
 
 
-def test_degenerate_neighbourhood_falls_back_to_eq13():
-    """A lone pair (collinear neighbourhood) keeps C = D I."""
+@pytest.mark.parametrize("floor", [0.5, 0.25])
+def test_degenerate_neighbourhood_is_bounded(floor):
+    """A lone pair (M_i of rank 1): finite, along the pair, and at most 1/f times eq 13's (C_i <= D/f I)."""
     x = np.array([0.0, 1.0, 10.0])
     z = np.zeros(3)
     kind = np.full(3, FLUID, np.int64)
     ptr, nbr = _lists(x, z, RE + 0.5)
     p = np.array([1.0, 3.0, 0.0])
-    a = gradient_corrected(x, z, p, p, kind, ptr, nbr, RE, 0.4, 0.0)
-    b = kg.gradient_standard(x, z, p, p, kind, ptr, nbr, RE, 0.4)
-    np.testing.assert_allclose(a, b, rtol=1e-12)
-    assert np.all(np.isfinite(a))
+    gx, gz = gradient_corrected(x, z, p, p, kind, ptr, nbr, RE, 0.4, 0.0, floor)
+    sx, _ = kg.gradient_standard(x, z, p, p, kind, ptr, nbr, RE, 0.4)
+    assert np.all(np.isfinite(gx)) and np.all(gz == 0.0)
+    assert np.all(np.abs(gx[:2]) <= np.abs(sx[:2]) / floor * (1 + 1e-12)) and np.all(np.abs(gx[:2]) > 0)

@@ -31,6 +31,8 @@ H_mps / H_far at 1 L, 2 L (far field 28.2, 28.0 mm):
        3 933 steps): flexible 0.548, 0.395;  piston 0.516, 0.302
   CI   with the corrected gradient (the default since 2026-12-12; README "Near-field defaults"): flexible
        0.865, 0.666 (H_mps 24.4 / 18.7 mm); the MPS mean level now -1.2 / +0.1 mm
+  CI   corrected gradient with its repulsion outside the corrective matrix and the eigenvalue floor
+       (2026-12-16, 3 933 steps): flexible 0.898, 0.625 (H_mps 25.3 / 17.5 mm)
   CI with dt_max 1e-3 s (6 484 steps), flexible 0.505, 0.346
   FULL flexible 0.483, 0.357 and 0.462, 0.312 (two runs: 3 242 / 3 314 steps -- not reproducible at this
        size: pyamg's set-up drew an unseeded random vector, fixed since);
@@ -200,10 +202,10 @@ FULL = Flume("full", h=0.15, T=0.7, Hw=0.03, d0=0.0075, flume=3.2, dt_max=2e-3, 
 KINDS = ("flexible", "piston")
 
 #: measured ratios H_mps / H_far (1 L, 2 L), see the xfail reasons; the guards sit 0.05 below them
-# flexible: the corrected-gradient default (2026-12-12, 3 933 steps); with the antisymmetric gradient 0.548, 0.395
+# flexible: the corrected-gradient default (2026-12-16, 3 933 steps; 0.865, 0.666 with its first form); with the antisymmetric gradient 0.548, 0.395
 # (seeded numba AMG), 0.579, 0.342 (Jacobi), 0.410, 0.298 (before the dt celerity bound).  piston (-m long):
 # antisymmetric gradient, not re-run with the corrected one
-MEASURED_CI = {"flexible": (0.865, 0.666), "piston": (0.516, 0.302)}
+MEASURED_CI = {"flexible": (0.898, 0.625), "piston": (0.516, 0.302)}
 MEASURED_FULL = {"flexible": (0.462, 0.312), "piston": (0.476, 0.349)}  # lowest of the runs
 GUARD_MARGIN = 0.05
 
@@ -261,7 +263,7 @@ def test_ci_size_piston_holds_its_measured_level(ci_piston_runs):
 
 
 @pytest.mark.xfail(strict=True, reason="missed (measured, h/d0 = 15, L/d0 = 68, H/d0 = 2.8, dt_max 2e-3): "
-                   "H_mps / H_far at 2 L = 0.666 flexible (0.865 at 1 L; 0.395 / 0.548 with the "
+                   "H_mps / H_far at 2 L = 0.625 flexible (0.898 at 1 L; 0.395 / 0.548 with the "
                    "antisymmetric gradient); target 0.9 ... 1.1; "
                    "the MPS loses the height on the way and at the paddle at this resolution")
 def test_ci_nest_height_two_wavelengths_from_wall_within_10_percent(ci_runs):

@@ -154,9 +154,10 @@ def _kr(absorption: bool, case: str, tmp_path_factory) -> float:
 
 
 # measured paddle Kr (without, with absorption) per case, see the module docstring
-# ci with the corrected gradient (2026-12-12): 0.533, 0.350 (Hm0 arriving 2.35 / 2.40 mm, 5.6x the 0.42 mm of the
-# antisymmetric gradient); the same runs at H/h = 0.1 instead of 0.25: 0.684, 0.609.  long: not re-run since.
-MEASURED: dict[str, tuple[float, float]] = {"ci": (0.533, 0.350), "long": (0.830, 0.477)}
+# ci with the corrected gradient, repulsion outside the corrective matrix (s = 2, floor 0.5; 2026-12-16): 0.601,
+# 0.200 (Hm0 arriving 2.20 / 2.72 mm); first corrected form (2026-12-12): 0.533, 0.350 (H/h = 0.1 instead of
+# 0.25: 0.684, 0.609); antisymmetric: 0.953, 0.835 with a 5.6x lower arriving wave.  long: not re-run since.
+MEASURED: dict[str, tuple[float, float]] = {"ci": (0.601, 0.200), "long": (0.830, 0.477)}
 # Bound on the absorbing paddle's Kr: a regression guard at the measured level, NOT the theory's level (the
 # linear long-wave absorber should give 0.09 here, kr_long_wave_absorber(1, 0.1)).  History, CI case: 0.670 with
 # mps/ before 3df4b05 (plain integration of u_c), bound 0.80 set on it; 0.835 (reproduced twice) after 3df4b05
@@ -180,11 +181,11 @@ def test_absorbing_paddle_reflects_less(case, tmp_path_factory):
 
 
 @pytest.mark.parametrize("case", [
-    pytest.param("ci", id="ci", marks=pytest.mark.xfail(
-        strict=True, reason="fixed paddle Kr measured 0.533 with the corrected gradient (0.953 with the "
-                            "antisymmetric one, whose damping made the arriving wave 5.6x lower): unexplained; "
-                            "suspected: the H/h = 0.25 packet now arrives steep and the 3-gauge split is linear "
-                            "(H/h = 0.1 gives 0.684, but a 1.5 mm wave at d0 = 3 mm)")),
+    # ci: 0.601 (2026-12-16), a margin of 0.001 over the bound; 0.533 with the first corrected form (strict
+    # xfail then).  Why a standing paddle returns only ~0.6 of the arriving height is still unexplained (the
+    # antisymmetric gradient gave 0.953 on a wave 5.6x lower; suspected: the H/h = 0.25 packet arrives steep and
+    # the 3-gauge split is linear -- H/h = 0.1 gave 0.684 with the first corrected form)
+    pytest.param("ci", id="ci"),
     pytest.param("long", id="long", marks=pytest.mark.long)])
 def test_fixed_paddle_reflects_nearly_all(case, tmp_path_factory):
     """Sanity of the measurement: a standing paddle reflects all but the MPS damping over the 0.3 ... 0.9 L

@@ -30,8 +30,9 @@ DATA = HERE.parent / "data"
 MM_FILES = {"a=2.25in": "pysph_mm_n2_2_a2.25in.csv", "a=1.125in": "pysph_mm_n2_2_a1.125in.csv"}
 T_MAX = 3.0
 TARGET = 0.08
-# d0 = L/40, corrected-gradient default (2026-12-12); 0.154 / 0.140 with the antisymmetric gradient before
-MEASURED = {"a=2.25in": 0.167, "a=1.125in": 0.153}
+# d0 = L/40, corrected-gradient default (2026-12-16; 0.167 / 0.153 first corrected form); 0.154 / 0.140 with the
+# antisymmetric gradient before
+MEASURED = {"a=2.25in": 0.166, "a=1.125in": 0.152}
 GUARD_MARGIN = 0.025
 
 
@@ -72,8 +73,8 @@ def test_front_starts_at_column_and_advances(front):
     assert Z[T <= T_MAX][-1] > 2.0 and np.all(np.diff(Z[T <= T_MAX]) > -0.05)
 
 
-@pytest.mark.xfail(strict=True, reason="issue 2 target 0.08 not met at d0 = L/40: measured 0.167 (a = 2.25 in) "
-                                       "and 0.153 (a = 1.125 in) with the corrected gradient (0.154, 0.140 before)")
+@pytest.mark.xfail(strict=True, reason="issue 2 target 0.08 not met at d0 = L/40: measured 0.166 (a = 2.25 in) "
+                                       "and 0.152 (a = 1.125 in) with the corrected gradient (0.154, 0.140 antisymmetric)")
 def test_front_rms_error_target(front):
     _, _, errs = front
     assert max(errs.values()) <= TARGET

@@ -17,6 +17,13 @@ flow's own speeds are < 2 sqrt(g H) = 4.9 m/s plus the run-up jet).  In explorat
 d0 = 0.025 m (closed top) stopped with a particle through the right wall at t = 1.40 s, d0 = 0.02 m and
 d0 = 0.03 m (open top) with spray particles out of the top at 0.79 s and 1.47 s; with a lid, single particles
 reached 38-87 m/s (reported to the lead).
+Corrected-gradient default (2026-12-16: repulsion s = 2 outside the corrective matrix, eigenvalue floor 0.5):
+1 806 steps, min dt 2.40e-5 s, max fluid speed 250 m/s (one spray particle at t = 1.49 s) -- worse than the
+47 m/s above.  Same run with s = 1: 1 922 steps, 34.6 m/s, min dt 1.7e-4 s; s = 1.5: 53.8 m/s; s = 0: a particle
+through the right wall at 0.42 s; floor 0.75: through the wall at 1.47 s (388 m/s); floor 1.0 (C_i <= D I):
+7.3 m/s, clean, but it gives up most of the standing-wave gain (0.75 per period); antisymmetric 10.0 m/s, eq 13
+7.7 m/s.  s = 2 / floor 0.5 stays the default because it is the only setting measured that runs
+cases/dam_break.yaml and cases/harbour.yaml through (README "Near-field defaults").
 """
 
 from __future__ import annotations

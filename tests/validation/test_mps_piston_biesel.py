@@ -63,13 +63,14 @@ PERIODS = 6.5
 GAUGES_L = (0.5, 1.0, 1.5)
 TARGET = 0.05
 # (kh, h/d0) -> measured ratio at 1 L; filled from the runs reported in the module docstring
-# (2.0, 15): 0.762 with the corrected gradient (2026-12-12; runs now repeat to the bit for any thread count);
+# (2.0, 15): 0.741 with the corrected gradient (2026-12-16; 0.762 with its first form 2026-12-12; runs repeat to
+# the bit for any thread count);
 # before, with the antisymmetric gradient, 0.548 (NUMBA_NUM_THREADS=1) and 0.458 (2 threads) -- that spread came
 # from pyamg's unseeded set-up.  The kh 0.5 / 1.0 cases (-m long) were measured with the antisymmetric gradient
 # and not re-run since.  The guard holds +-0.10 around the measured level (it catches a paddle that stops
 # working or a wave that doubles, not a few per cent)
 MEASURED: dict[tuple[float, int], float] = {(0.5, 10): 0.343, (0.5, 15): 0.326, (1.0, 10): 0.355, (1.0, 15): 0.589, (1.0, 20): 0.509,
-                                             (2.0, 15): 0.762}
+                                             (2.0, 15): 0.741}
 GUARD_MARGIN = 0.10
 
 

@@ -9,7 +9,10 @@ amplitude ratio per period.  Physical damping (nu = 1e-6 m^2/s, boundary layers 
 period, so everything measured is numerical.
 
 Since 2026-12-12 the default gradient is the corrected one (README "Near-field defaults"): 0.937 per period and
-a period 2.0 % short in this test (2 periods, 2 638 steps).  The rest of this paragraph is the antisymmetric era.
+a period 2.0 % short in this test (2 periods, 2 638 steps) in its first form; 0.884 and 2.4 % short since
+2026-12-16 (repulsion outside the corrective matrix, eigenvalue floor: the form that runs the harbour and
+dam-break cases through; the 3-period study run of benchmarks/mps_standing_wave_study.py gives 0.953 with it --
+this 2-period ratio scatters by +-0.05 between neighbouring settings).  The rest of this paragraph is the antisymmetric era.
 
 Our target (not from an issue): at most 5 % amplitude loss per period at h/d0 = 15.  NOT MET -- measured with
 ``python -m pytest -s tests/validation/test_mps_standing_wave.py`` (2 periods): see MEASURED.  Both gradient
@@ -38,7 +41,7 @@ OMEGA = np.sqrt(G * K * np.tanh(K * H))
 T_LIN = 2 * np.pi / OMEGA
 PERIODS = 2
 TARGET = 0.95
-MEASURED = 0.937  # amplitude ratio per period, corrected-gradient default, this test (2 periods); 0.636 antisymmetric
+MEASURED = 0.884  # amplitude ratio per period, corrected-gradient default (2026-12-16), this test (2 periods); 0.937 first corrected form, 0.636 antisymmetric
 GUARD = 0.85  # the measured level less the spread of dt perturbations (+-0.05, benchmarks/mps_standing_wave_study.py)
 
 
@@ -90,8 +93,8 @@ def test_first_mode_oscillates(mode):
     assert np.count_nonzero(m.particles.kind == FLUID) == m.n_fluid0
 
 
-@pytest.mark.xfail(strict=True, reason="period measured 2.0 % shorter than linear theory (1.292 s vs 1.319 s; "
-                                       "7.3 % with the antisymmetric gradient)")
+@pytest.mark.xfail(strict=True, reason="period measured 2.4 % shorter than linear theory (1.287 s vs 1.319 s; "
+                                       "2.0 % first corrected form, 7.3 % antisymmetric gradient)")
 def test_period_target(mode):
     _, t_sim, _ = mode
     assert abs(t_sim / T_LIN - 1) < 0.02  # ka = 0.09: the nonlinear correction of the period is ~0.5 %
@@ -102,8 +105,8 @@ def test_damping_guard(mode):
     assert ratio > GUARD  # regression guard at the measured level, not a target
 
 
-@pytest.mark.xfail(strict=True, reason="numerical damping: measured 0.937 amplitude ratio per period at h/d0 = 15 "
-                                       "(target 0.95; 0.64 with the antisymmetric gradient)")
+@pytest.mark.xfail(strict=True, reason="numerical damping: measured 0.884 amplitude ratio per period at h/d0 = 15 "
+                                       "(target 0.95; 0.937 with the first corrected form, 0.64 with the antisymmetric gradient)")
 def test_damping_target(mode):
     ratio, _, _ = mode
     assert ratio >= TARGET

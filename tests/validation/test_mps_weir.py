@@ -45,7 +45,7 @@ T_STEADY = 1.0     # s: start-up (release of the initial water, reservoir level 
 CREST_Z = 0.05     # m, crest face on the lattice
 WEIR_FACE_X = 0.35
 TARGET = 0.10
-MEASURED_RATIO = 0.886  # d0 = 5 mm, corrected-gradient default (0.871 antisymmetric), see the module docstring
+MEASURED_RATIO = 0.885  # d0 = 5 mm, corrected-gradient default 2026-12-16 (0.886 first form, 0.871 antisymmetric)
 GUARD_MARGIN = 0.03
 
 
@@ -107,7 +107,7 @@ def test_flow_is_steady_in_the_window(weir):
 
 
 @pytest.mark.xfail(strict=True, reason="issue 4 target |q/q_c(H) - 1| <= 0.10 missed at d0 = 5 mm: q = 0.0197 m2/s, "
-                   "h = 0.0536 m at 4 H, H = h + V^2/2g = 0.0554 m, q/q_c(H) = 0.886 (0.932 with the static h; "
+                   "h = 0.0536 m at 4 H, H = h + V^2/2g = 0.0554 m, q/q_c(H) = 0.885 (0.931 with the static h; "
                    "0.871 with the antisymmetric gradient); "
                    "flow separation at the box's sharp upstream corner")
 def test_critical_flow_discharge_within_10_percent(weir):

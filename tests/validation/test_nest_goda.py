@@ -16,7 +16,9 @@ far field).  No accuracy is asserted: at d0 = 0.02 m the freeboard is about one 
 agreement has not been measured at a finer resolution.  Printed 2026-12-12 (corrected-gradient default): q at the
 crest 6.0e-3 m3/s/m (95 % interval 5.75e-3 ... 6.25e-3, 4 of 4 waves overtopping) against EurOtop 5.28e-3 and
 Goda 3.99e-3 (design Rc, H = mean H at the toe): sim/EurOtop 1.14, sim/Goda 1.5 (1.2 / 1.12 with the spectral
-Hm0, T_m-1,0); with the antisymmetric gradient it was 0.14 / 0.19.
+Hm0, T_m-1,0); with the antisymmetric gradient it was 0.14 / 0.19.  2026-12-16 (repulsion outside the corrective
+matrix, eigenvalue floor): q at the crest 4.94e-3 m3/s/m (95 % 4.81e-3 ... 5.00e-3, 4 of 4 waves), sim/EurOtop
+0.935, sim/Goda 1.24 (0.991 / 0.923 with the spectral Hm0, T_m-1,0).
 """
 
 from __future__ import annotations
