@@ -26,20 +26,19 @@
 # Expected q (coupling.formulas, toe Hm0 = 2.50 m, T_m-1,0 = 8.93 s, h = 4.2 m, tan(theta) = 1/40, Rc = 1.5 m):
 #   EurOtop 2018 eq 7.7 (impulsive, h^2/(Hm0 L_m-1,0) = 0.057) 0.20 m3/s/m, Goda 2009 0.12 m3/s/m.
 #   (For the Hm0 = 2.10 m the MPS carries mid-way, EurOtop gives 0.12 m3/s/m.)
-# Simulated at this default resolution (flume-nest report DIR --freeboard 1.5; window t = 18 ... 90 s = 8 waves):
-#   q_crest = 1.25e-3 m3/s/m (95 % bootstrap 0 ... 3.8e-3; 1 of 8 waves overtops, with ONE particle = 0.09 m3/m),
-#   q_apron_end = 0 (nothing reached the weir): 0.006 of EurOtop and 0.010 of Goda -- FAR TOO LOW, a missed target.
-#   Measured causes: the MPS carries Hm0 = 2.33 m 5 m from the paddle but 2.10 m mid-way (far field: 2.2-2.5 m), and
-#   at d0 = 0.3 m (7-8 particles per Hm0) the wall's run-up stays below the crest: the highest elevation 1 m in front
-#   of the wall in 90 s was 1.77 m above SWL (crest 1.5 m) and no impulsive jet forms; 8 waves are also far too few
-#   for a mean rate (EurOtop asks for ~1000).  With Rc = 2.4 m (first try) nothing overtopped at all.  This default
-#   checks the machinery end to end; use cases/harbour_fine.yaml for numbers.
+# Simulated at this default resolution (flume-nest report DIR --freeboard 1.5; window t = 18 ... 90 s = 8 waves;
+# 2026-12-16, corrected-gradient default):
+#   q_crest = 6.9e-2 m3/s/m (95 % bootstrap 2.4e-2 ... 1.3e-1; 6 of 8 waves overtop), q_apron_end = 8.8e-3
+#   (2 of 8; 7 particles over the weir): 0.35 of EurOtop and 0.57 of Goda at the crest -- still LOW, a missed
+#   target, and 8 waves are far too few for a mean rate (EurOtop asks for ~1000).  Gauges over the window: Hm0
+#   2.51 m 5 m from the paddle, 2.91 m mid-way, 4.36 m 1 m in front of the wall (incident + reflected); the
+#   highest elevation there 3.05 m above SWL (crest 1.5 m).  Before (antisymmetric gradient, which damped the
+#   waves: 2.33 / 2.10 m): q_crest 1.25e-3 (one particle in 8 waves), q_apron_end 0.
+#   With Rc = 2.4 m (first try, antisymmetric) nothing overtopped at all.  Use cases/harbour_fine.yaml for numbers.
 #
-# Run time (end to end, `flume-nest run cases/harbour.yaml --out DIR` or benchmarks/nest_harbour.py): far field
-# ~1.5 s idle, coupler ~1 s, near field 15 000 steps.  Measured 16.7 min (358 s CPU, the job got 35 % of the
-# machine at load 8-11) and 22.3 min at load 12-14 (benchmark: 2.9e4 fluid particle-steps/s); with less load
-# (~2-4) the near field ran 32.5 steps/s, i.e. 7.7 min.  Idle estimate: 4-6 min (358 s of CPU over 2 threads);
-# the 10-minute target was NOT demonstrated on today's shared box.
+# Run time (end to end, `flume-nest run cases/harbour.yaml --out DIR` or benchmarks/nest_harbour.py): idle box,
+# 2026-12-16: 132.5 s (far field 1.1 s, coupler 0.05 s, near field 130.7 s for 15 007 steps, 2.9e5 fluid
+# particle-steps/s).  Earlier, on a shared box at load 8-14: 17-22 min.
 name: harbour
 description: Prototype harbour seawall transect, 12 m offshore, 1/40 foreshore, vertical seawall at h = 4.2 m with Rc = 1.5 m, apron and drainage weir; JONSWAP Hm0 = 2.5 m, Tp = 9 s
 far_field:
