@@ -45,7 +45,10 @@
 #                     channel_drain removed 106 particles = 0.066 m3/m over the run (= the q_into_channel total);
 #   over the crest    q = 6.5e-3 m3/s/m;  beyond the channel: 0 (nothing reached the hinterland), as in the seed.
 #   MPS wave heights over the window: 0.158 m 0.3 m from the paddle (far field at the section 0.154 m), 0.170 m
-#   one wavelength on, 0.24 m on the berm (with the reflection from the caisson).
+#   one wavelength on, 0.24 m on the berm (with the reflection from the caisson).  [antisymmetric gradient]
+#   2026-12-16, corrected-gradient default: into the channel 8.6e-3 m3/s/m (95 % 7.7e-3 ... 9.2e-3, 4/4; drain
+#   163 particles = 0.102 m3/m), over the crest 9.4e-3 (1.24 of EurOtop's 7.6e-3 for the toe H = 0.192 m, 1.55 of
+#   Goda), beyond the channel 0.
 # Expected run time: 15 200 near-field steps (dt = 1e-3 s); measured 8.1 min end to end (far field ~3 s) while the
 # box ran at load ~18 on 2 cores (this job got 44 % of a core, 209 s CPU); idle estimate 2-3.5 min.
 # Fine run (not done): particle_spacing_m 0.0125 (lattice-aligned, ~6 000 fluid particles; ~4-8x the cost).

@@ -21,6 +21,9 @@
 #   hinterland -- the seed's case-2 behaviour is NOT reproduced.  Measured cause: the MPS waves are far below the far
 #   field's: H = 0.152 m 0.3 m from the paddle and 0.158 m one wavelength on, against 0.232 m at the section (case 1:
 #   0.158 against 0.154), i.e. the paddle does not deliver the case-2 wave at d0 = 0.025 m without absorption.
+#   [antisymmetric gradient]  2026-12-16, corrected-gradient default: into the channel 3.6e-3 m3/s/m (95 %
+#   3.3e-3 ... 4.4e-3, 4/4; drain 132 particles), over the crest 3.4e-3 (0.23 of EurOtop's 1.5e-2, 0.25 of Goda),
+#   beyond 0: still LESS than case 1 (8.6e-3) -- the case-2 behaviour is still not reproduced.
 # Run time: 15 200 near-field steps; measured 10.2 min at load ~15 on 2 cores (35 % of a core, 215 s CPU); idle
 # estimate 2-4 min.
 name: low_crest_seawall_h27

@@ -178,6 +178,8 @@ def mps_absorption_run(case, tmp_path_factory):
 #: X_c -0.0033 ... +0.0414 m, mean rate +0.0020 m/s (mean eta_m - eta_target = -0.40 mm in front of the paddle),
 #: stroke + X_c -0.032 ... +0.123 m.  With it (tau = 5 Tp, 2026-12-12, numba AMG):
 #: X_c -0.0039 ... +0.0307 m, rate +0.00036 m/s -> +0.029 m over the case's 80 s, stroke + X_c -0.049 ... +0.114 m
+#: Corrected gradient (2026-12-16): X_c -0.0538 ... +0.0274 m, rate -0.00109 m/s -> -0.087 m over 80 s (full
+#: stroke -0.094 ... +0.160 m, so -0.181 m at worst: inside the 0.25 m room), stroke + X_c -0.092 ... +0.112 m
 RATE_GUARD_M_S = 0.004
 
 

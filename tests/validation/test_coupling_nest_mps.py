@@ -33,6 +33,8 @@ H_mps / H_far at 1 L, 2 L (far field 28.2, 28.0 mm):
        0.865, 0.666 (H_mps 24.4 / 18.7 mm); the MPS mean level now -1.2 / +0.1 mm
   CI   corrected gradient with its repulsion outside the corrective matrix and the eigenvalue floor
        (2026-12-16, 3 933 steps): flexible 0.898, 0.625 (H_mps 25.3 / 17.5 mm)
+  -m long, same form (2026-12-16): CI piston 0.850, 0.702; FULL (h/d0 = 20, 5 243 steps) flexible 0.766, 0.708,
+       piston 0.816, 0.699 -- the flexible wall is closer at 2 L at FULL size, the piston at CI size
   CI with dt_max 1e-3 s (6 484 steps), flexible 0.505, 0.346
   FULL flexible 0.483, 0.357 and 0.462, 0.312 (two runs: 3 242 / 3 314 steps -- not reproducible at this
        size: pyamg's set-up drew an unseeded random vector, fixed since);
@@ -205,8 +207,10 @@ KINDS = ("flexible", "piston")
 # flexible: the corrected-gradient default (2026-12-16, 3 933 steps; 0.865, 0.666 with its first form); with the antisymmetric gradient 0.548, 0.395
 # (seeded numba AMG), 0.579, 0.342 (Jacobi), 0.410, 0.298 (before the dt celerity bound).  piston (-m long):
 # antisymmetric gradient, not re-run with the corrected one
-MEASURED_CI = {"flexible": (0.898, 0.625), "piston": (0.516, 0.302)}
-MEASURED_FULL = {"flexible": (0.462, 0.312), "piston": (0.476, 0.349)}  # lowest of the runs
+# piston CI and FULL (-m long), corrected gradient 2026-12-16: CI piston 0.850, 0.702; FULL flexible 0.766, 0.708,
+# piston 0.816, 0.699 (antisymmetric: CI piston 0.516, 0.302; FULL lowest of two runs 0.462, 0.312 / 0.476, 0.349)
+MEASURED_CI = {"flexible": (0.898, 0.625), "piston": (0.850, 0.702)}
+MEASURED_FULL = {"flexible": (0.766, 0.708), "piston": (0.816, 0.699)}
 GUARD_MARGIN = 0.05
 
 
@@ -271,7 +275,8 @@ def test_ci_nest_height_two_wavelengths_from_wall_within_10_percent(ci_runs):
 
 
 @pytest.mark.long
-@pytest.mark.xfail(strict=True, reason="missed: H_mps / H_far at 2 L = 0.302 for the piston at CI size")
+@pytest.mark.xfail(strict=True, reason="missed: H_mps / H_far at 2 L = 0.702 for the piston at CI size "
+                                       "(0.850 at 1 L; 0.302 antisymmetric)")
 def test_ci_size_piston_two_wavelengths_from_wall_within_10_percent(ci_piston_runs):
     assert ci_piston_runs["piston"]["g2L"]["ratio"] == pytest.approx(1.0, abs=0.10)
 
@@ -284,8 +289,8 @@ def test_full_nest_height_holds_its_measured_level(full_runs, kind):
 
 @pytest.mark.long
 @pytest.mark.xfail(strict=True, reason="missed (measured, h/d0 = 20, L/d0 = 90, H/d0 = 3.7, dt_max 2e-3): "
-                   "H_mps / H_far at 2 L = 0.312-0.357 flexible, 0.349-0.356 piston (two runs each; 0.46-0.50 at 1 L); "
-                   "target 0.9 ... 1.1")
+                   "H_mps / H_far at 2 L = 0.708 flexible, 0.699 piston (0.766 / 0.816 at 1 L; antisymmetric: "
+                   "0.31-0.36 at 2 L); target 0.9 ... 1.1")
 @pytest.mark.parametrize("kind", KINDS)
 def test_full_nest_height_two_wavelengths_from_wall_within_10_percent(full_runs, kind):
     assert full_runs[kind]["g2L"]["ratio"] == pytest.approx(1.0, abs=0.10)

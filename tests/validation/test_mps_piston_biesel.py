@@ -41,7 +41,10 @@ propagation kills it.  The loss falls with H/d0 (h/d0 = 10: 0.355 -> 0.466 at 1 
 with h/d0 from 10 to 15 at kh = 1 (0.355 -> 0.589; at kh = 0.5 not at all: 0.343 -> 0.326), but NOT monotonically: h/d0 = 20 gives 0.509 (one run each; the
 round-off spread measured at kh = 2 is of this size), and at h/d0 = 10 switching the viscous term off raises 0.355 to 0.508
 although the physical viscous damping here is ~0.1 % per wavelength: the near field's own dissipation (viscous
-Laplacian near walls / collisions / pressure noise), not the physics, sets the level.  Every target test is
+Laplacian near walls / collisions / pressure noise), not the physics, sets the level.  (The table and this paragraph are the antisymmetric era.  With the corrected gradient, 2026-12-16, the
+ratios at 1 L are 0.914 / 0.729 (kh 0.5, h/d0 10 / 15), 0.753 / 0.932 / 0.773 (kh 1, h/d0 10 / 15 / 20),
+0.741 (kh 2, h/d0 15): two to three times less loss, closest kh 0.5 h/d0 10 (-8.6 %) and kh 1 h/d0 15 (-6.8 %),
+still NOT monotonic in d0 and still outside 5 % everywhere.)  Every target test is
 therefore ``xfail(strict=True)`` with the measured number, and a guard test holds the measured level
 (GUARD_MARGIN).  Wall times on the shared 2 cores were 15-45 min per case (300-600 ms per step, 10-20 MPS jobs
 running); alone, ~25 ms per 3 000-particle step, i.e. ~95 s for the CI case.
@@ -66,10 +69,12 @@ TARGET = 0.05
 # (2.0, 15): 0.741 with the corrected gradient (2026-12-16; 0.762 with its first form 2026-12-12; runs repeat to
 # the bit for any thread count);
 # before, with the antisymmetric gradient, 0.548 (NUMBA_NUM_THREADS=1) and 0.458 (2 threads) -- that spread came
-# from pyamg's unseeded set-up.  The kh 0.5 / 1.0 cases (-m long) were measured with the antisymmetric gradient
-# and not re-run since.  The guard holds +-0.10 around the measured level (it catches a paddle that stops
-# working or a wave that doubles, not a few per cent)
-MEASURED: dict[tuple[float, int], float] = {(0.5, 10): 0.343, (0.5, 15): 0.326, (1.0, 10): 0.355, (1.0, 15): 0.589, (1.0, 20): 0.509,
+# from pyamg's unseeded set-up.  The kh 0.5 / 1.0 cases (-m long), corrected gradient 2026-12-16: 0.914 / 0.729
+# (kh 0.5, h/d0 10 / 15), 0.753 / 0.932 / 0.773 (kh 1, h/d0 10 / 15 / 20) -- not monotonic in d0, every one
+# misses 5 %; with the antisymmetric gradient they were 0.343, 0.326, 0.355, 0.589, 0.509.  The guard holds
+# +-0.10 around the measured level (it catches a paddle that stops working or a wave that doubles, not a few
+# per cent)
+MEASURED: dict[tuple[float, int], float] = {(0.5, 10): 0.914, (0.5, 15): 0.729, (1.0, 10): 0.753, (1.0, 15): 0.932, (1.0, 20): 0.773,
                                              (2.0, 15): 0.741}
 GUARD_MARGIN = 0.10
 
