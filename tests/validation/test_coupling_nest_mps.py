@@ -24,6 +24,13 @@ d0 = 0.01 m (h/d0 = 15, L/d0 = 68, H/d0 = 2.8), dt_max 2e-3 s, a 3.2 m flume, 3 
 ``FULL`` (``-m long``): the same waves at d0 = 0.0075 m (h/d0 = 20, L/d0 = 90) -- a resolution step, the CI
 case already being the issue's statement (2 L).
 
+Which is closer (2026-12-16, corrected gradient; both kinds at CI size in the default suite): at 1 L the flexible
+wall (0.898 against the piston's 0.850, whose Biesel shortfall 0.943 is about that gap: the flexible wall feeds
+the Nwogu profile, the piston only its depth mean, and evanescent modes take the difference); at 2 L the piston
+at CI size (0.702 against 0.625) and nearly a tie at FULL size (flexible 0.708, piston 0.699).  The flexible
+wave loses more between 1 L and 2 L at CI size -- not explained; the difference is of the size that d0 changes
+(FULL) move it by, so we do not read it as a property of the wavemaker.
+
 Measured 2026-12-12 (``python -m pytest -s tests/validation/test_coupling_nest_mps.py [-m long]``), ratio
 H_mps / H_far at 1 L, 2 L (far field 28.2, 28.0 mm):
   CI   flexible 0.410, 0.298;  piston 0.493, 0.307   (reproduced to the digit in three runs)
@@ -229,9 +236,9 @@ def _runs(fl: Flume, tmp_path_factory, kinds=KINDS) -> dict:
     return out
 
 
-#: the default suite runs the flexible wall (the issue's statement) at CI size; the piston at the same size runs
-#: with ``-m long`` (each kind costs ~2 min: both kept the default suite above its 15-minute budget)
-CI_KINDS = ("flexible",)
+#: the default suite runs both kinds at CI size (~2 min each; the suite was 8.3 min without the piston on the
+#: idle box, 2026-12-16), so CI says which is closer; from 55ee30d until then the piston ran with ``-m long``
+CI_KINDS = KINDS
 
 
 @pytest.fixture(scope="module")
@@ -240,8 +247,8 @@ def ci_runs(tmp_path_factory):
 
 
 @pytest.fixture(scope="module")
-def ci_piston_runs(tmp_path_factory):
-    return _runs(CI, tmp_path_factory, ("piston",))
+def ci_piston_runs(ci_runs):
+    return ci_runs
 
 
 @pytest.fixture(scope="module")
@@ -261,7 +268,6 @@ def test_ci_nest_height_holds_its_measured_level(ci_runs):
     _guard(ci_runs["flexible"], MEASURED_CI["flexible"])
 
 
-@pytest.mark.long
 def test_ci_size_piston_holds_its_measured_level(ci_piston_runs):
     _guard(ci_piston_runs["piston"], MEASURED_CI["piston"])
 
@@ -274,7 +280,6 @@ def test_ci_nest_height_two_wavelengths_from_wall_within_10_percent(ci_runs):
     assert ci_runs["flexible"]["g2L"]["ratio"] == pytest.approx(1.0, abs=0.10)
 
 
-@pytest.mark.long
 @pytest.mark.xfail(strict=True, reason="missed: H_mps / H_far at 2 L = 0.702 for the piston at CI size "
                                        "(0.850 at 1 L; 0.302 antisymmetric)")
 def test_ci_size_piston_two_wavelengths_from_wall_within_10_percent(ci_piston_runs):
