@@ -40,7 +40,7 @@ H_mps / H_far at 1 L, 2 L (far field 28.2, 28.0 mm):
        0.865, 0.666 (H_mps 24.4 / 18.7 mm); the MPS mean level now -1.2 / +0.1 mm
   CI   corrected gradient with its repulsion outside the corrective matrix and the eigenvalue floor
        (2026-12-16, 3 933 steps): flexible 0.898, 0.625 (H_mps 25.3 / 17.5 mm)
-  -m long, same form (2026-12-16): CI piston 0.850, 0.702; FULL (h/d0 = 20, 5 243 steps) flexible 0.766, 0.708,
+  -m long run, same form (2026-12-16): CI piston 0.850, 0.702 (in the default suite since); FULL (h/d0 = 20, 5 243 steps) flexible 0.766, 0.708,
        piston 0.816, 0.699 -- the flexible wall is closer at 2 L at FULL size, the piston at CI size
   CI with dt_max 1e-3 s (6 484 steps), flexible 0.505, 0.346
   FULL flexible 0.483, 0.357 and 0.462, 0.312 (two runs: 3 242 / 3 314 steps -- not reproducible at this
@@ -212,9 +212,8 @@ KINDS = ("flexible", "piston")
 
 #: measured ratios H_mps / H_far (1 L, 2 L), see the xfail reasons; the guards sit 0.05 below them
 # flexible: the corrected-gradient default (2026-12-16, 3 933 steps; 0.865, 0.666 with its first form); with the antisymmetric gradient 0.548, 0.395
-# (seeded numba AMG), 0.579, 0.342 (Jacobi), 0.410, 0.298 (before the dt celerity bound).  piston (-m long):
-# antisymmetric gradient, not re-run with the corrected one
-# piston CI and FULL (-m long), corrected gradient 2026-12-16: CI piston 0.850, 0.702; FULL flexible 0.766, 0.708,
+# (seeded numba AMG), 0.579, 0.342 (Jacobi), 0.410, 0.298 (before the dt celerity bound).
+# piston CI and FULL (-m long then), corrected gradient 2026-12-16: CI piston 0.850, 0.702; FULL flexible 0.766, 0.708,
 # piston 0.816, 0.699 (antisymmetric: CI piston 0.516, 0.302; FULL lowest of two runs 0.462, 0.312 / 0.476, 0.349)
 MEASURED_CI = {"flexible": (0.898, 0.625), "piston": (0.850, 0.702)}
 MEASURED_FULL = {"flexible": (0.766, 0.708), "piston": (0.816, 0.699)}
@@ -238,17 +237,9 @@ def _runs(fl: Flume, tmp_path_factory, kinds=KINDS) -> dict:
 
 #: the default suite runs both kinds at CI size (~2 min each; the suite was 8.3 min without the piston on the
 #: idle box, 2026-12-16), so CI says which is closer; from 55ee30d until then the piston ran with ``-m long``
-CI_KINDS = KINDS
-
-
 @pytest.fixture(scope="module")
 def ci_runs(tmp_path_factory):
-    return _runs(CI, tmp_path_factory, CI_KINDS)
-
-
-@pytest.fixture(scope="module")
-def ci_piston_runs(ci_runs):
-    return ci_runs
+    return _runs(CI, tmp_path_factory)
 
 
 @pytest.fixture(scope="module")
@@ -268,8 +259,8 @@ def test_ci_nest_height_holds_its_measured_level(ci_runs):
     _guard(ci_runs["flexible"], MEASURED_CI["flexible"])
 
 
-def test_ci_size_piston_holds_its_measured_level(ci_piston_runs):
-    _guard(ci_piston_runs["piston"], MEASURED_CI["piston"])
+def test_ci_size_piston_holds_its_measured_level(ci_runs):
+    _guard(ci_runs["piston"], MEASURED_CI["piston"])
 
 
 @pytest.mark.xfail(strict=True, reason="missed (measured, h/d0 = 15, L/d0 = 68, H/d0 = 2.8, dt_max 2e-3): "
@@ -282,8 +273,8 @@ def test_ci_nest_height_two_wavelengths_from_wall_within_10_percent(ci_runs):
 
 @pytest.mark.xfail(strict=True, reason="missed: H_mps / H_far at 2 L = 0.702 for the piston at CI size "
                                        "(0.850 at 1 L; 0.302 antisymmetric)")
-def test_ci_size_piston_two_wavelengths_from_wall_within_10_percent(ci_piston_runs):
-    assert ci_piston_runs["piston"]["g2L"]["ratio"] == pytest.approx(1.0, abs=0.10)
+def test_ci_size_piston_two_wavelengths_from_wall_within_10_percent(ci_runs):
+    assert ci_runs["piston"]["g2L"]["ratio"] == pytest.approx(1.0, abs=0.10)
 
 
 @pytest.mark.long

@@ -156,7 +156,7 @@ def _kr(absorption: bool, case: str, tmp_path_factory) -> float:
 # measured paddle Kr (without, with absorption) per case, see the module docstring
 # ci with the corrected gradient, repulsion outside the corrective matrix (s = 2, floor 0.5; 2026-12-16): 0.601,
 # 0.200 (Hm0 arriving 2.20 / 2.72 mm); first corrected form (2026-12-12): 0.533, 0.350 (H/h = 0.1 instead of
-# 0.25: 0.684, 0.609); antisymmetric: 0.953, 0.835 with a 5.6x lower arriving wave.  long: not re-run since.
+# 0.25: 0.684, 0.609); antisymmetric: 0.953, 0.835 with a 5.6x lower arriving wave.
 # long, 2026-12-16 (corrected gradient): 0.976, 0.217 (Hm0 arriving 3.41 / 4.12 mm); 0.830, 0.477 antisymmetric
 MEASURED: dict[str, tuple[float, float]] = {"ci": (0.601, 0.200), "long": (0.976, 0.217)}
 # Bound on the absorbing paddle's Kr: a regression guard at the measured level, NOT the theory's level (the
