@@ -1,6 +1,9 @@
 """Shared pytest set-up.
 
 * Plots never open a window (``MPLBACKEND=Agg``).
+* The default suite runs in two pytest-xdist workers, whole files per worker (``-n 2 --dist loadfile`` in
+  pyproject.toml, so a module's expensive fixture runs once), each with one numba thread; ``-n 0`` runs in
+  this process with numba's default threads.
 * Fakes for the spine's tests (scene loader, CLI, runner), so that the machinery is tested
   independently of the real sub-schemas and solvers: ``fake_scene_class`` (a Scene built
   around small fake near-field / far-field / nest schemas), ``fake_model_cls`` (a tiny model of
@@ -16,6 +19,9 @@ import types
 from typing import Annotated, Literal, Union
 
 os.environ.setdefault("MPLBACKEND", "Agg")
+if os.environ.get("PYTEST_XDIST_WORKER"):
+    # two pytest-xdist workers (pyproject's addopts) on two cores: one numba thread each
+    os.environ.setdefault("NUMBA_NUM_THREADS", "1")
 
 import numpy as np  # noqa: E402
 import pytest  # noqa: E402
@@ -163,3 +169,23 @@ def fake_solvers(monkeypatch, fake_scene_class):
     monkeypatch.setitem(sys.modules, "mps.model", types.SimpleNamespace(MPSModel=FakeModel))
     monkeypatch.setitem(sys.modules, "boussinesq.model", types.SimpleNamespace(BoussinesqModel=FakeModel))
     return FakeModel
+
+
+# ----------------------------------------------------------------------------- order
+
+# The longest modules of the default suite (seconds on a fresh clone, one numba thread: their module fixtures run
+# whole nests), collected first so that the two xdist workers start on them together and share the short rest.
+_LONGEST_FIRST = ("validation/test_coupling_nest_mps.py", "validation/test_nest_goda.py",
+                  "validation/test_mps_absorption.py", "validation/test_mps_piston_biesel.py",
+                  "validation/test_mps_weir.py")
+
+
+def pytest_collection_modifyitems(config, items):
+    def rank(item):
+        path = item.nodeid.split("::")[0]
+        for k, name in enumerate(_LONGEST_FIRST):
+            if path.endswith(name):
+                return k
+        return len(_LONGEST_FIRST)
+
+    items.sort(key=rank)  # stable: the rest keeps its collection order
