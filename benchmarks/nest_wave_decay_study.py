@@ -160,6 +160,13 @@ Perturbations of the CI nest (``--nest --set numerics.dt_max_s=0.0019`` / ``0.00
 s = 1 at 1 L 0.851 / 0.865 / 0.857 and at 2 L 0.822 / 0.833 / 0.779 (2.0 / 1.9 / 2.1 ms); s = 0.5 at 1 L 0.949 /
 0.910 / 0.944 and at 2 L 0.947 / 0.882 / 0.874 -- higher in every realisation, by ~0.09 at 2 L (means 0.901
 against 0.811).
+The lead closed (2026-12-18, later; one thread, two runs at a time): s = 0.5 loses where the paddle is a piston.
+Biesel CI case (kh 2, h/d0 15, ratio at 1 L; dt = min(dt_max, 0.2 d0/sqrt(gH)) = 0.92 / 0.90 / 0.85 ms): s = 0.5
+0.825 / 0.797 / 0.820 (mean 0.814), s = 1 0.841 / 0.888 / 0.952, and 0.848 / 0.937 at 0.7 / 0.5 ms (mean of the
+five 0.893: a single realisation of this test scatters by +-0.06, not in order of dt).  cases/harbour.yaml at
+s = 0.5 ran its 90 s through, q_crest 6.75e-2 m3/s/m (6 of 8 waves; 8.1e-2 at s = 1), q_apron_end 2.1e-2 (3.3e-2);
+dam break 0.175 / 0.177 at courant 0.19 / 0.195 (0.161 / 0.163 at s = 1); Buchner tank P1 mean [3, 6] 0.357
+(0.351; experiment 0.628).  Better only in the flexible CI nest: the defaults stay s = 1.
 """
 
 from __future__ import annotations
