@@ -16,6 +16,15 @@ own cycle under scipy's CG lost to Jacobi below ~10 000 unknowns.)  The numba V-
 loop: on the PPE matrix of the 1 m x 2 m dam break at d0 = 0.01 m (25 416 unknowns, t = 0.054 s, one thread,
 the other core busy) one solve to 1e-7 took 29 ms (14 iterations) against 51 ms for pyamg's own V-cycle
 under scipy's CG (11 iterations) and ~300 ms for Jacobi-CG (300 iterations).
+
+Tried and dropped (2026-12-18, idle box, two threads; 30 consecutive PPE systems of the same 0.01 m dam break at
+t = 0.15 s, 25 416 unknowns, 24.8 entries per row, hierarchy rebuilt at each re-sort; CG always on the full
+matrix): the V-cycle on a *filtered* fine matrix (entries below theta x the row's largest dropped and lumped onto
+the diagonal) is cheaper per iteration but needs more of them: 26.0 ms per solve (8.4 iterations) unfiltered,
+29.3 / 29.4 / 30.2 / 34.3 ms (10.3 / 11.1 / 12.9 / 16.4) at theta 0.15 / 0.2 / 0.3 / 0.5 (15 / 12 / 8 / 6 entries
+per row), 105 ms without lumping; a *float32* V-cycle (hierarchy, smoother matrix and work vectors in single
+precision, the residual scaled to unit norm on the way in) keeps the iterations (8.43) and gains ~4 % (25.1 against
+25.8-27.0 ms): the sweeps are latency-bound, not bandwidth-bound.  Neither is worth its code.
 """
 
 from __future__ import annotations
