@@ -24,7 +24,8 @@ the bottom probe over the last second (tests/validation/test_mps_hydrostatic.py)
 cases/dam_break.yaml (0.6 s) and prints the front error of tests/validation/test_mps_dam_break.py;
 ``--dam-break-wall`` runs cases/dam_break_wall.yaml (1.5 s; lost particles, min dt, max fluid speed, P1); ``--nest``
 runs the CI nest of tests/validation/test_coupling_nest_mps.py (flexible wall) and prints H_mps/H_far at 1 L and 2 L;
-``--gradient-error`` prints how far eq 13 is off for a hydrostatic field on the wave's particles (run_gradient_error).
+``--biesel KH H_OVER_D0`` runs the piston flume of tests/validation/test_mps_piston_biesel.py (the ratio to Biesel at
+1 L); ``--gradient-error`` prints how far eq 13 is off for a hydrostatic field on the wave's particles (run_gradient_error).
 ``--gradient`` swaps in a gradient variant at script level (make_gradient; ``corr:s`` is the numba kernel of
 mps/kernels/gradient_corrected.py with stabiliser weight s, ``corr0:s`` its first form, measured below).
 
@@ -125,6 +126,10 @@ a time; 6 periods at dt_max 1.0 / 0.95 / 1.05 ms; jitter = KE_mode/KE at the las
   hydrostatic tank after 0.5 s the top rows compress to n = 0.75 / 0.98 n0 and 13 % of the second row are still
   free).  Marking only the top row does NOT damp less: beta 0.97 R 0.973, 0.92 0.942, 0.90 0.933, 0.85 0.930
   (T/T_lin 0.978-0.979, 0.971 at 0.85).
+  Mixed-source weight gamma (same runs): 0.003 R 0.962, 0.01 (default) 0.973, 0.03 0.968 -- not a lever either.
+  Biesel CI case (``--biesel 2 15``) at s 1: 0.841 at the default dt (0.92 ms), 0.888 / 0.952 / 0.848 / 0.937 at
+  ``--set numerics.dt_max_s=`` 0.0009 / 0.00085 / 0.0007 / 0.0005 (mean 0.893, scatter +-0.06, not in order of dt);
+  s 0.5: 0.825 / 0.797 / 0.820 at the first three.
 
 Values of ``--set key=value`` are read as YAML (null, true, 0.95, standard); keys are dotted paths into the
 ``near_field`` options (mps/options.py).
@@ -544,6 +549,31 @@ def run_gradient_error(sets: list[str], gradient: str | None = None) -> str:
     return f"gradient error of p = rho g (h - z) in the wave, {label} | " + " | ".join(out)
 
 
+def run_biesel(sets: list[str], kh: float, per_depth: int) -> str:
+    """The piston flume of tests/validation/test_mps_piston_biesel.py at (kh, h/d0) with the overrides: the ratio
+    of the wave height at 1 L to Biesel's, and H(1.5 L)/H(0.5 L)."""
+    import tempfile
+
+    sys.path.insert(0, str(ROOT / "tests" / "validation"))
+    import test_mps_piston_biesel as tb
+    from mps.options import NearField as _NF
+
+    flume = tb.flume
+
+    def overridden(*args, **kw):
+        d = flume(*args, **kw).model_dump(mode="json", exclude_unset=True)
+        return _NF.model_validate(apply_overrides(d, sets))
+
+    tb.flume = overridden
+    try:
+        with tempfile.TemporaryDirectory() as tmp:
+            ratio, damping = tb.simulate(kh, per_depth, tmp)
+    finally:
+        tb.flume = flume
+    label = " ".join(sets) or "defaults"
+    return f"biesel kh={kh:g} h/d0={per_depth} {label} | ratio at 1 L {ratio:.3f} | H(1.5 L)/H(0.5 L) {damping:.3f}"
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="near_field override")
@@ -560,6 +590,8 @@ def main(argv=None):
     ap.add_argument("--dam-break-wall", action="store_true",
                     help="cases/dam_break_wall.yaml (1.5 s) with the same overrides: lost particles, min dt, max speed")
     ap.add_argument("--nest", action="store_true", help="the CI nest (flexible wall) with the same overrides")
+    ap.add_argument("--biesel", nargs=2, type=float, metavar=("KH", "H_OVER_D0"), default=None,
+                    help="the piston flume of tests/validation/test_mps_piston_biesel.py (CI: 2 15)")
     ap.add_argument("--gradient-error", action="store_true",
                     help="eq-13 vs corrected gradient of a hydrostatic field on the wave's particles at T/2, T")
     a = ap.parse_args(argv)
@@ -573,6 +605,8 @@ def main(argv=None):
         line = run_nest_ci(a.set, a.gradient)
     elif a.gradient_error:
         line = run_gradient_error(a.set, a.gradient)
+    elif a.biesel:
+        line = run_biesel(a.set, a.biesel[0], int(a.biesel[1]))
     else:
         line = run_wave(a.set, a.periods, a.d0, a.energy, a.amplitude, a.start, a.gradient)
     print(line, flush=True)
