@@ -2,6 +2,8 @@
 
     flume-nest validate SCENE                       check a scene, print what it holds
     flume-nest run SCENE --out DIR [--quiet] [--force]
+    flume-nest report DIR [...]                     plots and the overtopping table (coupling/report.py)
+    flume-nest sweep SCENE --out DIR --vary KEY=V1,V2 [--workers N]   (coupling/sweep.py)
     flume-nest --version
 
 Exit codes: 0 done, 2 bad input (one line on stderr, no traceback, nothing written),
@@ -13,8 +15,8 @@ mistyped ``--out`` never wipes unrelated files.  The previous run is kept aside 
 one has passed every input check (also the late ones of the solvers and the nest pipeline):
 bad input leaves DIR exactly as it was.
 
-Other parts add sub-commands without editing this file: a module ``coupling.report`` that
-defines ``register_cli(subparsers)`` is asked to add its own (``flume-nest report DIR``); its
+Other parts add their own sub-commands: a module listed in :func:`build_parser` (``coupling.report``,
+``coupling.sweep``) that defines ``register_cli(subparsers)`` is asked to add its own; its
 handler is stored with ``set_defaults(func=handler)`` and returns the exit code.
 """
 
@@ -228,7 +230,7 @@ def build_parser() -> argparse.ArgumentParser:
                    help="replace the results of a previous run in a non-empty DIR")
     p.set_defaults(func=cmd_run)
 
-    for module in ("coupling.report",):
+    for module in ("coupling.report", "coupling.sweep"):
         register = _optional(module, "register_cli")
         if register is not None:
             register(sub)

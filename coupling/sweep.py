@@ -1,0 +1,246 @@
+"""``flume-nest sweep``: one scene run over a grid of option values, the members in parallel (dask.distributed).
+
+    flume-nest sweep SCENE --out DIR --vary KEY=V1,V2[,...] [--vary ...] [--workers N] [--quiet]
+
+KEY is a dotted path into the scene (``near_field.numerics.dt_max_s``, ``far_field.wavemaker.hs_m``; list items by
+index: ``near_field.probes.0.x_m``), the values a comma-separated YAML flow list (``null``, ``0.5``, ``standard``,
+``{coefficient: 2}``).  The members are the Cartesian product of all ``--vary`` lists, in the order given.
+
+Why: a single run of a violent or long particle simulation is one realisation; a different round-off (a dt_max a few
+per cent off, another thread count) gives another, and wave heights and overtopping rates scatter between them
+(the Biesel flume of tests/validation/test_mps_piston_biesel.py: 0.84-0.95 of the target over five dt_max values).
+A sweep over a harmless perturbation gives the spread; a sweep over a physical parameter gives a design curve.
+
+Every member is checked before anything is written (one line naming the member's key and the problem, exit 2; DIR is
+not created).  Then DIR holds ``scenes/mNNN.yaml`` (the member's resolved scene, which ``flume-nest run`` takes
+again), ``mNNN/`` (that member's ``flume-nest run`` output: probes.nc, snapshots, ..., ``flume-nest report mNNN``
+works on it) and ``sweep.csv`` (member, the varied values, status ``ok | diverged | bad input | failed | pending``,
+exit code, wall seconds, the last stderr line), rewritten as each member ends, so an interrupted sweep keeps its
+record.  DIR must be new or empty (a sweep never replaces results).  Exit code 0 when every member ended ``ok``,
+3 otherwise, 2 on bad input, 130 when interrupted.
+
+``--workers N`` (default: the core count, at most the member count) runs N members at once in a
+``distributed.LocalCluster`` of N single-threaded worker processes, each member with ``NUMBA_NUM_THREADS`` = cores /
+N unless set (two members on two cores are faster than one member on two threads: the small systems of a nest do
+not keep two threads busy).  ``--workers 0`` runs the members one after the other in this process.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import csv
+import io
+import itertools
+import json
+import os
+import sys
+import tempfile
+import time
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+from coupling.errors import SceneError
+from coupling.output import write_text
+from coupling.scene import load_scene, resolved_yaml
+
+__all__ = ["parse_vary", "members", "run_sweep", "register_cli"]
+
+STATUS = {0: "ok", 2: "bad input", 3: "diverged", 130: "interrupted"}
+
+
+def parse_vary(text: str) -> tuple[str, list[Any]]:
+    """``KEY=V1,V2`` -> (KEY, [V1, V2]) with YAML values."""
+    key, sep, vals = text.partition("=")
+    key = key.strip()
+    if not sep or not key or not vals.strip():
+        raise SceneError(f"--vary {text}: expected KEY=V1,V2,... (a dotted scene key and one or more values)")
+    try:
+        values = yaml.safe_load("[" + vals + "]")
+    except yaml.YAMLError as exc:
+        raise SceneError(f"--vary {text}: the values are not a YAML flow list ({' '.join(str(exc).split())})") \
+            from None
+    if not values:
+        raise SceneError(f"--vary {text}: no values")
+    return key, values
+
+
+def _set(tree: dict, key: str, value: Any, where: str) -> None:
+    parts = key.split(".")
+    node: Any = tree
+    for k, part in enumerate(parts):
+        last = k == len(parts) - 1
+        if isinstance(node, list):
+            if not part.isdigit() or int(part) >= len(node):
+                raise SceneError(f"{where}: '{'.'.join(parts[:k])}' is a list of {len(node)}; "
+                                 f"'{part}' is not one of its indices")
+            part = int(part)
+        elif not isinstance(node, dict):
+            raise SceneError(f"{where}: '{'.'.join(parts[:k])}' is a value, it has no key '{part}'")
+        elif k == 0 and node.get(part) is None:
+            raise SceneError(f"{where}: the scene has no '{part}' part")
+        if last:
+            node[part] = value
+        else:
+            if isinstance(node, dict) and node.get(part) is None:
+                node[part] = {}  # an optional block that is off (null) in the scene: switched on by the key
+            node = node[part]
+
+
+def _label(value: Any) -> str:
+    return json.dumps(value) if not isinstance(value, str) else value
+
+
+def members(scene_path: str, vary: list[str]) -> tuple[list[str], list[dict[str, Any]], list[str]]:
+    """(keys, [{key: value}], [resolved YAML text]) for every member, each one validated like ``flume-nest run``
+    validates a scene; raises SceneError naming the member's key and value."""
+    _, resolved = load_scene(scene_path)
+    pairs = [parse_vary(v) for v in vary]
+    keys = [k for k, _ in pairs]
+    if len(set(keys)) != len(keys):
+        raise SceneError(f"--vary: a key is given twice ({', '.join(keys)})")
+    combos, texts = [], []
+    with tempfile.TemporaryDirectory() as tmp:
+        for values in itertools.product(*(v for _, v in pairs)):
+            combo = dict(zip(keys, values))
+            where = "--vary " + " ".join(f"{k}={_label(v)}" for k, v in combo.items())
+            tree = json.loads(resolved)
+            for k, v in combo.items():
+                _set(tree, k, v, where)
+            path = Path(tmp) / "member.yaml"
+            path.write_text(yaml.safe_dump(tree, sort_keys=False, allow_unicode=True), encoding="utf-8")
+            try:
+                _, member_json = load_scene(path)
+            except SceneError as exc:
+                msg = str(exc).split(": ", 1)[-1] if str(exc).startswith(str(path)) else str(exc)
+                raise SceneError(f"{where}: {msg}") from None
+            combos.append(combo)
+            texts.append(resolved_yaml(member_json, source=Path(scene_path).resolve()))
+    return keys, combos, texts
+
+
+def run_member(scene_file: str, out_dir: str) -> tuple[int, float, str]:
+    """``flume-nest run SCENE --out DIR --quiet`` in this process: (exit code, wall s, last stderr line)."""
+    from coupling.cli import main
+
+    err = io.StringIO()
+    t0 = time.perf_counter()
+    try:
+        with contextlib.redirect_stderr(err):
+            code = int(main(["run", scene_file, "--out", out_dir, "--quiet"]))
+    except Exception as exc:  # noqa: BLE001 - a crashed member is recorded, the sweep goes on
+        return -1, time.perf_counter() - t0, f"{type(exc).__name__}: {' '.join(str(exc).split())}"
+    lines = [ln for ln in err.getvalue().splitlines() if ln.strip()]
+    return code, time.perf_counter() - t0, lines[-1] if lines else ""
+
+
+def _write_table(path: Path, keys: list[str], combos: list[dict], rows: list[dict]) -> None:
+    buf = io.StringIO()
+    w = csv.writer(buf, lineterminator="\n")
+    w.writerow(["member", *keys, "status", "exit_code", "wall_s", "message"])
+    for k, (combo, row) in enumerate(zip(combos, rows)):
+        w.writerow([f"m{k:03d}", *(_label(combo[key]) for key in keys), row["status"], row["code"],
+                    "" if row["wall"] is None else f"{row['wall']:.1f}", row["message"]])
+    write_text(path, buf.getvalue())
+
+
+def run_sweep(scene_path: str, out: str | Path, vary: list[str], workers: int | None = None,
+              quiet: bool = False, processes: bool = True) -> int:
+    """The sweep (module docstring); returns the exit code.  ``processes=False`` runs a dask cluster of threads in
+    this process (tests)."""
+    out = Path(out)
+    try:
+        if not vary:
+            raise SceneError("sweep: give at least one --vary KEY=V1,V2,...")
+        if out.exists() and (not out.is_dir() or any(out.iterdir())):
+            raise SceneError(f"{out}: exists and is not an empty directory (a sweep never replaces results)")
+        keys, combos, texts = members(scene_path, vary)
+        if workers is not None and workers < 0:
+            raise SceneError(f"--workers {workers}: must be 0 (in this process) or more")
+    except SceneError as exc:
+        print(" ".join(str(exc).split()), file=sys.stderr)
+        return 2
+
+    (out / "scenes").mkdir(parents=True, exist_ok=True)
+    files, dirs = [], []
+    for k, text in enumerate(texts):
+        f = out / "scenes" / f"m{k:03d}.yaml"
+        write_text(f, text)
+        files.append(str(f))
+        dirs.append(str(out / f"m{k:03d}"))
+    rows = [{"status": "pending", "code": "", "wall": None, "message": ""} for _ in combos]
+    table = out / "sweep.csv"
+    _write_table(table, keys, combos, rows)
+
+    def done(k: int, result: tuple[int, float, str]) -> None:
+        code, wall, msg = result
+        rows[k] = {"status": STATUS.get(code, "failed"), "code": code, "wall": wall, "message": msg}
+        _write_table(table, keys, combos, rows)
+        if not quiet:
+            vals = " ".join(f"{key}={_label(combos[k][key])}" for key in keys)
+            print(f"m{k:03d} {vals}: {rows[k]['status']} ({wall:.1f} s){' - ' + msg if code else ''}", flush=True)
+
+    cores = os.cpu_count() or 1
+    n = min(len(combos), cores) if workers is None else min(workers, len(combos))
+    try:
+        if n == 0:
+            for k in range(len(combos)):
+                done(k, run_member(files[k], dirs[k]))
+        else:
+            _run_dask(files, dirs, n, max(1, cores // n), processes, done)
+    except KeyboardInterrupt:
+        return 130
+    return 0 if all(r["status"] == "ok" for r in rows) else 3
+
+
+@contextlib.contextmanager
+def _env_default(name: str, value: str):
+    """os.environ[name] = value unless set, for the block (worker processes inherit the environment)."""
+    before = os.environ.get(name)
+    os.environ.setdefault(name, value)
+    try:
+        yield
+    finally:
+        if before is None:
+            os.environ.pop(name, None)
+
+
+def _run_dask(files, dirs, n, threads, processes, done) -> None:
+    import logging
+
+    from distributed import Client, LocalCluster, as_completed
+
+    # numba reads NUMBA_NUM_THREADS when it is first imported in a worker
+    with _env_default("NUMBA_NUM_THREADS", str(threads)), \
+            LocalCluster(n_workers=n, threads_per_worker=1, processes=processes, dashboard_address=None,
+                         silence_logs=logging.ERROR) as cluster, Client(cluster) as client:
+        futures = {client.submit(run_member, f, d, pure=False): k for k, (f, d) in enumerate(zip(files, dirs))}
+        try:
+            for fut in as_completed(futures):
+                k = futures[fut]
+                try:
+                    result = fut.result()
+                except Exception as exc:  # noqa: BLE001 - a worker that died
+                    result = (-1, float("nan"), f"{type(exc).__name__}: {' '.join(str(exc).split())}")
+                done(k, result)
+        except KeyboardInterrupt:
+            client.cancel(list(futures))
+            raise
+
+
+def _cmd_sweep(args) -> int:
+    return run_sweep(args.scene, args.out, args.vary, workers=args.workers, quiet=args.quiet)
+
+
+def register_cli(subparsers: Any) -> None:
+    """Add ``flume-nest sweep`` to the CLI (called by coupling.cli.build_parser)."""
+    p = subparsers.add_parser("sweep", help="run a scene over a grid of option values, members in parallel")
+    p.add_argument("scene", metavar="SCENE", help="scene YAML file")
+    p.add_argument("--out", required=True, metavar="DIR", help="output directory (new or empty)")
+    p.add_argument("--vary", action="append", default=[], metavar="KEY=V1,V2",
+                   help="dotted scene key and comma-separated YAML values (repeat for a grid)")
+    p.add_argument("--workers", type=int, default=None,
+                   help="members at once (default: the core count; 0: one after the other in this process)")
+    p.add_argument("--quiet", action="store_true", help="no line per finished member")
+    p.set_defaults(func=_cmd_sweep)

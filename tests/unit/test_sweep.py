@@ -1,0 +1,128 @@
+"""flume-nest sweep (coupling/sweep.py): value parsing, the member grid, one-line errors with nothing written, the
+table, a diverging member, and the dask paths (threads with the fake solvers of tests/conftest.py; worker processes
+with a 3-step real MPS tank)."""
+
+from __future__ import annotations
+
+import csv
+from pathlib import Path
+
+import pytest
+import yaml
+
+from coupling.cli import main
+from coupling.errors import SceneError
+from coupling.sweep import parse_vary, run_sweep
+
+SCENE = """\
+name: fake_tank
+near_field:
+  duration_s: 0.05
+  dt_s: 0.01
+  particle_spacing_m: 0.01
+  tank: {width_m: 0.584, height_m: 0.4}
+  probes:
+  - {kind: gauge, name: g1, x_m: 0.1}
+"""
+ROOT = Path(__file__).resolve().parents[2]
+
+
+@pytest.fixture
+def scene_file(tmp_path):
+    p = tmp_path / "scene.yaml"
+    p.write_text(SCENE)
+    return p
+
+
+def _table(out: Path) -> list[dict]:
+    with open(out / "sweep.csv", newline="") as f:
+        return list(csv.DictReader(f))
+
+
+def test_parse_vary_reads_yaml_values():
+    assert parse_vary("a.b=1,2.5") == ("a.b", [1, 2.5])
+    assert parse_vary("a=null, standard, {c: 2}") == ("a", [None, "standard", {"c": 2}])
+    for bad in ("a.b", "=1", "a=", "a=[1"):
+        with pytest.raises(SceneError, match="--vary"):
+            parse_vary(bad)
+
+
+@pytest.mark.parametrize("vary, expected", [
+    (["near_field.tank.widht_m=0.5"],
+     "--vary near_field.tank.widht_m=0.5: near_field.tank: unknown key 'widht_m', did you mean 'width_m'?"),
+    (["near_field.dt_s=0.01,-1"], "--vary near_field.dt_s=-1: near_field.dt_s: must be greater than 0"),
+    (["far_field.depth_m=1"], "--vary far_field.depth_m=1: the scene has no 'far_field' part"),
+    (["near_field.probes.3.x_m=0.2"], "'near_field.probes' is a list of 1; '3' is not one of its indices"),
+    (["near_field.dt_s=0.01", "near_field.dt_s=0.02"], "--vary: a key is given twice"),
+    ([], "sweep: give at least one --vary"),
+])
+def test_bad_input_one_line_exit_2_nothing_written(scene_file, tmp_path, fake_solvers, capsys, vary, expected):
+    out = tmp_path / "out"
+    argv = ["sweep", str(scene_file), "--out", str(out), "--workers", "0"]
+    for v in vary:
+        argv += ["--vary", v]
+    assert main(argv) == 2
+    o, err = capsys.readouterr()
+    assert o == "" and len(err.strip().splitlines()) == 1 and "Traceback" not in err
+    assert expected in err
+    assert not out.exists()
+
+
+def test_refuses_a_non_empty_dir(scene_file, tmp_path, fake_solvers, capsys):
+    out = tmp_path / "out"
+    out.mkdir()
+    (out / "keep.txt").write_text("x")
+    assert main(["sweep", str(scene_file), "--out", str(out), "--vary", "near_field.dt_s=0.01"]) == 2
+    assert "not an empty directory" in capsys.readouterr().err
+    assert sorted(p.name for p in out.iterdir()) == ["keep.txt"]
+
+
+def test_grid_runs_in_process_and_is_tabled(scene_file, tmp_path, fake_solvers, capsys):
+    out = tmp_path / "out"
+    code = main(["sweep", str(scene_file), "--out", str(out), "--workers", "0",
+                 "--vary", "near_field.dt_s=0.01,0.005", "--vary", "near_field.duration_s=0.02,0.04"])
+    assert code == 0
+    rows = _table(out)
+    assert [r["member"] for r in rows] == ["m000", "m001", "m002", "m003"]
+    assert [(r["near_field.dt_s"], r["near_field.duration_s"]) for r in rows] == [
+        ("0.01", "0.02"), ("0.01", "0.04"), ("0.005", "0.02"), ("0.005", "0.04")]
+    assert all(r["status"] == "ok" and r["exit_code"] == "0" for r in rows)
+    for k, r in enumerate(rows):
+        member = yaml.safe_load((out / "scenes" / f"m{k:03d}.yaml").read_text())
+        assert member["near_field"]["dt_s"] == float(r["near_field.dt_s"])
+        assert (out / f"m{k:03d}" / "probes.nc").is_file()
+        assert (out / f"m{k:03d}" / "scene.resolved.yaml").is_file()
+    # a member's scene runs again on its own
+    assert main(["run", str(out / "scenes" / "m003.yaml"), "--out", str(tmp_path / "again"), "--quiet"]) == 0
+    assert "m003 near_field.dt_s=0.005 near_field.duration_s=0.04: ok" in capsys.readouterr().out
+
+
+def test_diverging_member_is_recorded_and_the_rest_runs(scene_file, tmp_path, fake_solvers):
+    out = tmp_path / "out"
+    code = run_sweep(str(scene_file), out, ["near_field.diverge_at_step=null,2,null"], workers=0, quiet=True)
+    assert code == 3
+    rows = _table(out)
+    assert [r["status"] for r in rows] == ["ok", "diverged", "ok"]
+    assert rows[1]["exit_code"] == "3" and "pressure is NaN" in rows[1]["message"]
+    assert (out / "m001" / "scene.resolved.yaml").is_file()  # the diverged run keeps what it wrote
+
+
+def test_dask_path_with_threads(scene_file, tmp_path, fake_solvers):
+    out = tmp_path / "out"
+    code = run_sweep(str(scene_file), out, ["near_field.dt_s=0.01,0.02"], workers=1, quiet=True, processes=False)
+    assert code == 0
+    assert [r["status"] for r in _table(out)] == ["ok", "ok"]
+    assert (out / "m001" / "probes.nc").is_file()
+
+
+def test_dask_worker_processes_run_real_members(tmp_path):
+    """Two worker processes, two 3-step members of the real hydrostatic tank."""
+    out = tmp_path / "out"
+    code = run_sweep(str(ROOT / "cases" / "hydrostatic_tank.yaml"), out,
+                     ["near_field.duration_s=0.003", "near_field.numerics.dt_max_s=0.001,0.0009"], workers=2,
+                     quiet=True)
+    rows = _table(out)
+    assert code == 0, rows
+    assert [r["status"] for r in rows] == ["ok", "ok"]
+    for k in range(2):
+        assert (out / f"m{k:03d}" / "probes.nc").is_file()
