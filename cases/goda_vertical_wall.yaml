@@ -43,16 +43,16 @@
 # (Both formulas are for irregular waves; regular waves are taken as H1/3 = Hm0 = H.)
 # Simulated at this default resolution (tests/validation/test_nest_goda.py, pytest -s; or
 #   flume-nest report DIR --freeboard 0.025 --skip 4.8, the q window after 3 T = ramp + travel to the wall):
-#   q = 8.8e-4 m3/s/m over t = 4.8 ... 11.2 s (95 % bootstrap 6.3e-4 ... 1.1e-3, every wave overtops), i.e.
-#   0.16-0.22 of the predictions above: TOO LOW.  The cause measured: the MPS waves lose height between the paddle
-#   and the wall at d0 = 0.02 m (H = 0.111 m 0.3 m from the paddle, against 0.104 m in the far field at the
-#   section; 0.092 m one wavelength on, 0.085 m 5 cm in front of the wall, where the far field without wall has
-#   0.128 m at the toe), i.e. ~5 particles per wave height dissipate the wave.  No water reached the apron end
-#   (x = 4.3 m) in 11.2 s: the overtopped film on the 0.4 m crest/apron is thin and slow, part of it flows back.
+#   2026-12-18 (particle shifting, repulsion s = 1), four realisations (flume-nest sweep cases/goda_vertical_wall.yaml
+#   --out DIR --vary near_field.numerics.dt_max_s=0.001,0.00095,0.00105,0.0009, 2 workers, 4.7-5.8 min each):
+#   q at the crest 6.88e-3 / 6.32e-3 / 6.37e-3 / 6.63e-3 m3/s/m (mean 6.55e-3, sd 0.26e-3; 4 of 4 waves in each),
+#   1.20-1.30 x EurOtop (mean 1.24) and 1.58-1.72 x Goda (mean 1.64) at the design Rc with H = the toe's mean H;
+#   at the apron end 5.1e-3 ... 5.9e-3 (mean 5.5e-3).  Earlier defaults, one run each: 4.9e-3 (2026-12-16),
+#   6.0e-3 (2026-12-12), 8.8e-4 with the antisymmetric gradient, whose waves lost a quarter of their height
+#   between the paddle and the wall.
 #
-# Expected run time: 3.5 min for the whole nest (far field ~5 s, near field 11 200 steps at dt = 1e-3 s), measured
-# with NUMBA_NUM_THREADS=1 while another job used the other core (with 2 numba threads against that job it fell
-# to 6-10 steps/s; alone at the start it ran 60-70 steps/s).
+# Expected run time: 3.5-6 min for the whole nest (far field ~5 s, near field 11 200 steps at dt = 1e-3 s) with
+# NUMBA_NUM_THREADS=1 while another job uses the other core.
 name: goda_vertical_wall
 description: Seed §3.2 (Gotoh et al. 2005) overtopping of a vertical wall at h = 0.15 m on a 1/30 slope, crest 2.5 cm above SWL, regular T = 1.6 s, H0 = 11.6 cm
 far_field:
