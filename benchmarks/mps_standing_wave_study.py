@@ -127,6 +127,8 @@ a time; 6 periods at dt_max 1.0 / 0.95 / 1.05 ms; jitter = KE_mode/KE at the las
   free).  Marking only the top row does NOT damp less: beta 0.97 R 0.973, 0.92 0.942, 0.90 0.933, 0.85 0.930
   (T/T_lin 0.978-0.979, 0.971 at 0.85).
   Mixed-source weight gamma (same runs): 0.003 R 0.962, 0.01 (default) 0.973, 0.03 0.968 -- not a lever either.
+  ``--set collision=null`` (same runs): the same bits as with the collision (R 0.973): with shifting the pair
+  collision never fires in the standing wave.
   Biesel CI case (``--biesel 2 15``) at s 1: 0.841 at the default dt (0.92 ms), 0.888 / 0.952 / 0.848 / 0.937 at
   ``--set numerics.dt_max_s=`` 0.0009 / 0.00085 / 0.0007 / 0.0005 (mean 0.893, scatter +-0.06, not in order of dt);
   s 0.5: 0.825 / 0.797 / 0.820 at the first three.
