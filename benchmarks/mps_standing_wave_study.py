@@ -120,7 +120,7 @@ a time; 6 periods at dt_max 1.0 / 0.95 / 1.05 ms; jitter = KE_mode/KE at the las
   A 2, s 1: hydrostatic 0.9813, 0.0029 | dam break 0.161 / 0.148, ok at courant 0.19 / 0.195 / 0.20 / 0.205 / 0.21
   (0.161 / 0.163 / 0.161 / 0.163 / 0.165) | wall max |v| 5.60 m/s, min dt 1e-3 s, P1 mean [3, 6] 0.351 | CI nest
   0.851, 0.822 (benchmarks/nest_wave_decay_study.py: 0.943 per L over 19 gauges, against 0.86-0.87) | Biesel kh 2
-  0.841 (0.765 before) | cases/harbour.yaml 90 s ran through, q_crest 8.1e-2 m3/s/m (0.36 of EurOtop)
+  0.841 (0.765 before) | cases/harbour.yaml 90 s ran through, q_crest 8.1e-2 m3/s/m (0.41 of EurOtop)
   Free-surface threshold beta (2026-12-18, A 2, s 1, 6 periods, dt_max 1 ms): with r_e = 3.1 d0 the second
   particle row of a flat lattice has n = 0.918 n0, so beta 0.97 also marks it free (p = 0 on two rows; in the
   hydrostatic tank after 0.5 s the top rows compress to n = 0.75 / 0.98 n0 and 13 % of the second row are still

@@ -36,7 +36,12 @@
 #   waves: 2.33 / 2.10 m): q_crest 1.25e-3 (one particle in 8 waves), q_apron_end 0.
 #   With Rc = 2.4 m (first try, antisymmetric) nothing overtopped at all.  Use cases/harbour_fine.yaml for numbers.
 #   2026-12-18 (particle shifting on, repulsion s = 1): q_crest = 8.1e-2 m3/s/m (95 % 4.2e-2 ... 1.3e-1; 7 of 8
-#   waves), q_apron_end = 3.3e-2 (6 of 8; 26 particles over the weir): 0.36 of EurOtop, 0.59 of Goda -- still LOW.
+#   waves), q_apron_end = 3.3e-2 (6 of 8; 26 particles over the weir): 0.41 of EurOtop, 0.67 of Goda -- still LOW
+#   (0.36 / 0.59 were written here first: an arithmetic slip).  Four realisations (flume-nest sweep
+#   cases/harbour.yaml --out DIR --vary near_field.numerics.dt_max_s=0.006,0.0057,0.0063,0.0054, 2 workers, 8-9 min
+#   each): q_crest 8.13e-2 / 8.50e-2 / 8.50e-2 / 8.38e-2 (mean 8.38e-2, sd 2 %; 6-7 of 8 waves), 0.41-0.43 of EurOtop,
+#   0.67-0.70 of Goda; q_apron_end 3.0e-2 ... 4.25e-2 (mean 3.4e-2).  The spread between realisations is far below
+#   the bootstrap interval over the 8 waves: the sea, not the particles, sets the uncertainty of q here.
 #   Near field 4 min 53 s on one thread (the box ran 1.6x slower that day than on 12-16).
 #
 # Run time (end to end, `flume-nest run cases/harbour.yaml --out DIR` or benchmarks/nest_harbour.py): idle box,
