@@ -129,6 +129,12 @@ a time; 6 periods at dt_max 1.0 / 0.95 / 1.05 ms; jitter = KE_mode/KE at the las
   Mixed-source weight gamma (same runs): 0.003 R 0.962, 0.01 (default) 0.973, 0.03 0.968 -- not a lever either.
   ``--set collision=null`` (same runs): the same bits as with the collision (R 0.973): with shifting the pair
   collision never fires in the standing wave.
+  Smaller radii (``--set numerics.re_density=r --set numerics.re_laplacian=r``; the Laplacian's may not be below
+  the density's): r 2.1 R 0.902; r 2.6 R 0.978 / 0.963 (dt_max 1.0 / 0.95 ms), T/T_lin 0.988 / 0.986 (3.1: 0.979),
+  about 20 neighbours instead of 28 -- but the hydrostatic tank reads 0.9763 of rho g h (std 0.0029; outside the
+  2 % target), Biesel CI 0.811 / 0.761 (0.841 / 0.888 at 3.1 for the same dt), CI nest 0.852 / 0.822 (0.851 /
+  0.822), dam break 0.156 / 0.159 at courant 0.20 / 0.19 (0.161 / 0.161), Buchner tank through with dt down to
+  8.2e-4 s, max 7.3 m/s, P1 mean [3, 6] 0.317 (0.351).  Not adopted: r stays 3.1.
   Biesel CI case (``--biesel 2 15``) at s 1: 0.841 at the default dt (0.92 ms), 0.888 / 0.952 / 0.848 / 0.937 at
   ``--set numerics.dt_max_s=`` 0.0009 / 0.00085 / 0.0007 / 0.0005 (mean 0.893, scatter +-0.06, not in order of dt);
   s 0.5: 0.825 / 0.797 / 0.820 at the first three.
