@@ -153,6 +153,7 @@ from pathlib import Path
 import numpy as np
 import yaml
 
+from coupling.sweep import set_dotted
 from mps.errors import Diverged
 from mps.kernels import explicit as kx
 from mps.kernels.gradient_corrected import gradient_corrected
@@ -170,16 +171,10 @@ FLOOR = Pressure().corrected_eigen_floor  # the eigenvalue floor of the scene de
 
 
 def apply_overrides(d: dict, sets: list[str]) -> dict:
+    """d with every ``KEY=VALUE`` of ``sets`` set (VALUE read as YAML; the dotted keys of flume-nest sweep)."""
     for s in sets:
         key, _, val = s.partition("=")
-        v = yaml.safe_load(val)
-        parts = key.split(".")
-        node = d
-        for p in parts[:-1]:
-            if node.get(p) is None:
-                node[p] = {}
-            node = node[p]
-        node[parts[-1]] = v
+        set_dotted(d, key, yaml.safe_load(val), f"--set {s}")
     return d
 
 

@@ -216,7 +216,13 @@ def load_scene(path: str | Path, root: type[BaseModel] | None = None) -> tuple[B
         keys = ", ".join(root.model_fields)
         raise SceneError(f"{label}: a scene must be a mapping with keys ({keys}), got {got}")
 
-    data = resolve_file_keys(data, p.resolve().parent)
+    return validate_scene(resolve_file_keys(data, p.resolve().parent), label, root)
+
+
+def validate_scene(data: dict, label: str, root: type[BaseModel] | None = None) -> tuple[BaseModel, str]:
+    """``(scene, resolved_json)`` of a scene mapping whose ``_file`` paths are already absolute (the tail of
+    :func:`load_scene`); raises :class:`SceneError` ``"{label}: <one line>"``."""
+    root = root or Scene
     try:
         scene = root.model_validate(data)
     except ValidationError as exc:

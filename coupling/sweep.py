@@ -34,7 +34,6 @@ import itertools
 import json
 import os
 import sys
-import tempfile
 import time
 from pathlib import Path
 from typing import Any
@@ -43,9 +42,9 @@ import yaml
 
 from coupling.errors import SceneError
 from coupling.output import write_text
-from coupling.scene import load_scene, resolved_yaml
+from coupling.scene import load_scene, resolved_yaml, validate_scene
 
-__all__ = ["parse_vary", "members", "run_sweep", "register_cli"]
+__all__ = ["parse_vary", "set_dotted", "members", "run_sweep", "register_cli"]
 
 STATUS = {0: "ok", 2: "bad input", 3: "diverged", 130: "interrupted"}
 
@@ -66,11 +65,13 @@ def parse_vary(text: str) -> tuple[str, list[Any]]:
     return key, values
 
 
-def _set(tree: dict, key: str, value: Any, where: str) -> None:
+def set_dotted(tree: dict, key: str, value: Any, where: str) -> None:
+    """tree[a][b]...[z] = value for ``key`` = "a.b....z" (list items by index); an intermediate block that is
+    absent or null becomes ``{}`` (an optional block switched on by the key).  SceneError ``"{where}: ..."`` where
+    the path runs into a value or past a list's end."""
     parts = key.split(".")
     node: Any = tree
     for k, part in enumerate(parts):
-        last = k == len(parts) - 1
         if isinstance(node, list):
             if not part.isdigit() or int(part) >= len(node):
                 raise SceneError(f"{where}: '{'.'.join(parts[:k])}' is a list of {len(node)}; "
@@ -78,13 +79,11 @@ def _set(tree: dict, key: str, value: Any, where: str) -> None:
             part = int(part)
         elif not isinstance(node, dict):
             raise SceneError(f"{where}: '{'.'.join(parts[:k])}' is a value, it has no key '{part}'")
-        elif k == 0 and node.get(part) is None:
-            raise SceneError(f"{where}: the scene has no '{part}' part")
-        if last:
+        if k == len(parts) - 1:
             node[part] = value
         else:
             if isinstance(node, dict) and node.get(part) is None:
-                node[part] = {}  # an optional block that is off (null) in the scene: switched on by the key
+                node[part] = {}
             node = node[part]
 
 
@@ -101,22 +100,18 @@ def members(scene_path: str, vary: list[str]) -> tuple[list[str], list[dict[str,
     if len(set(keys)) != len(keys):
         raise SceneError(f"--vary: a key is given twice ({', '.join(keys)})")
     combos, texts = [], []
-    with tempfile.TemporaryDirectory() as tmp:
-        for values in itertools.product(*(v for _, v in pairs)):
-            combo = dict(zip(keys, values))
-            where = "--vary " + " ".join(f"{k}={_label(v)}" for k, v in combo.items())
-            tree = json.loads(resolved)
-            for k, v in combo.items():
-                _set(tree, k, v, where)
-            path = Path(tmp) / "member.yaml"
-            path.write_text(yaml.safe_dump(tree, sort_keys=False, allow_unicode=True), encoding="utf-8")
-            try:
-                _, member_json = load_scene(path)
-            except SceneError as exc:
-                msg = str(exc).split(": ", 1)[-1] if str(exc).startswith(str(path)) else str(exc)
-                raise SceneError(f"{where}: {msg}") from None
-            combos.append(combo)
-            texts.append(resolved_yaml(member_json, source=Path(scene_path).resolve()))
+    for values in itertools.product(*(v for _, v in pairs)):
+        combo = dict(zip(keys, values))
+        where = "--vary " + " ".join(f"{k}={_label(v)}" for k, v in combo.items())
+        tree = json.loads(resolved)
+        for k, v in combo.items():
+            part = k.split(".")[0]
+            if tree.get(part) is None:  # a key cannot conjure a solver (or any top-level part) the scene lacks
+                raise SceneError(f"{where}: the scene has no '{part}' part")
+            set_dotted(tree, k, v, where)
+        _, member_json = validate_scene(tree, where)  # paths are absolute already in the resolved scene
+        combos.append(combo)
+        texts.append(resolved_yaml(member_json, source=Path(scene_path).resolve()))
     return keys, combos, texts
 
 
