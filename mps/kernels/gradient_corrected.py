@@ -17,7 +17,7 @@ from __future__ import annotations
 import numba as nb
 import numpy as np
 
-from .density import weight
+from .density import max_row, n_chunks, row_weights
 from .kinds import DUMMY, FLUID
 
 
@@ -52,69 +52,75 @@ def gradient_corrected(x, z, p, p_hat, kind, ptr, nbr, re, dim_over_n0, stab, ei
     dim = 2.0
     n0 = dim / dim_over_n0
     fl = eig_floor / dim
-    for i in nb.prange(n):
-        if kind[i] != FLUID:
-            continue
-        sx = 0.0
-        sz = 0.0
-        ux = 0.0
-        uz = 0.0
-        mxx = 0.0
-        mxz = 0.0
-        mzz = 0.0
-        pm = p[i]
-        for k in range(ptr[i], ptr[i + 1]):
-            j = nbr[k]
-            if kind[j] == DUMMY:
+    nc = n_chunks(n)
+    width = max_row(ptr, n)
+    for c in nb.prange(nc):
+        w = np.empty(width)
+        for i in range(c * n // nc, (c + 1) * n // nc):
+            if kind[i] != FLUID:
                 continue
-            dx = x[j] - x[i]
-            dz = z[j] - z[i]
-            r2 = dx * dx + dz * dz
-            if r2 < re2 and p[j] < pm:
-                pm = p[j]
-            wij = weight(np.sqrt(r2), re)
-            if wij > 0.0:
-                a = wij / r2
-                f = (p[j] - p[i]) * a
-                sx += f * dx
-                sz += f * dz
-                ux += a * dx
-                uz += a * dz
-                mxx += a * dx * dx
-                mxz += a * dx * dz
-                mzz += a * dz * dz
-        mxx /= n0
-        mxz /= n0
-        mzz /= n0
-        # eigen-decomposition of the symmetric 2x2 M_i, eigenvalues floored at f/D
-        hm = 0.5 * (mxx + mzz)
-        hd = np.sqrt(0.25 * (mxx - mzz) ** 2 + mxz * mxz)
-        l1 = hm + hd
-        vx = 1.0
-        vz = 0.0
-        if hd > 1.0e-12 * hm:
-            ax_ = mxz
-            az_ = l1 - mxx
-            bx_ = l1 - mzz
-            bz_ = mxz
-            na = ax_ * ax_ + az_ * az_
-            nb_ = bx_ * bx_ + bz_ * bz_
-            if na >= nb_:
-                vn = np.sqrt(na)
-                vx = ax_ / vn
-                vz = az_ / vn
-            else:
-                vn = np.sqrt(nb_)
-                vx = bx_ / vn
-                vz = bz_ / vn
-        c1 = 1.0 / max(l1, fl)
-        c2 = 1.0 / max(hm - hd, fl)
-        cxx = c1 * vx * vx + c2 * vz * vz
-        cxz = (c1 - c2) * vx * vz
-        czz = c1 * vz * vz + c2 * vx * vx
-        if p_hat is not None:
-            pm = p_hat[i]
-        rep = stab * dim * (p[i] - pm)
-        gx[i] = (cxx * sx + cxz * sz + rep * ux) / n0
-        gz[i] = (cxz * sx + czz * sz + rep * uz) / n0
+            sx = 0.0
+            sz = 0.0
+            ux = 0.0
+            uz = 0.0
+            mxx = 0.0
+            mxz = 0.0
+            mzz = 0.0
+            pm = p[i]
+            row_weights(i, x, z, ptr, nbr, re, w)
+            p0 = ptr[i]
+            for k in range(ptr[i + 1] - p0):
+                j = nbr[p0 + k]
+                if kind[j] == DUMMY:
+                    continue
+                dx = x[j] - x[i]
+                dz = z[j] - z[i]
+                r2 = dx * dx + dz * dz
+                if r2 < re2 and p[j] < pm:
+                    pm = p[j]
+                wij = w[k]
+                if wij > 0.0:
+                    a = wij / r2
+                    f = (p[j] - p[i]) * a
+                    sx += f * dx
+                    sz += f * dz
+                    ux += a * dx
+                    uz += a * dz
+                    mxx += a * dx * dx
+                    mxz += a * dx * dz
+                    mzz += a * dz * dz
+            mxx /= n0
+            mxz /= n0
+            mzz /= n0
+            # eigen-decomposition of the symmetric 2x2 M_i, eigenvalues floored at f/D
+            hm = 0.5 * (mxx + mzz)
+            hd = np.sqrt(0.25 * (mxx - mzz) ** 2 + mxz * mxz)
+            l1 = hm + hd
+            vx = 1.0
+            vz = 0.0
+            if hd > 1.0e-12 * hm:
+                ax_ = mxz
+                az_ = l1 - mxx
+                bx_ = l1 - mzz
+                bz_ = mxz
+                na = ax_ * ax_ + az_ * az_
+                nb_ = bx_ * bx_ + bz_ * bz_
+                if na >= nb_:
+                    vn = np.sqrt(na)
+                    vx = ax_ / vn
+                    vz = az_ / vn
+                else:
+                    vn = np.sqrt(nb_)
+                    vx = bx_ / vn
+                    vz = bz_ / vn
+            c1 = 1.0 / max(l1, fl)
+            c2 = 1.0 / max(hm - hd, fl)
+            cxx = c1 * vx * vx + c2 * vz * vz
+            cxz = (c1 - c2) * vx * vz
+            czz = c1 * vz * vz + c2 * vx * vx
+            if p_hat is not None:
+                pm = p_hat[i]
+            rep = stab * dim * (p[i] - pm)
+            gx[i] = (cxx * sx + cxz * sz + rep * ux) / n0
+            gz[i] = (cxz * sx + czz * sz + rep * uz) / n0
     return gx, gz

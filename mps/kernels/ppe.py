@@ -19,7 +19,7 @@ from __future__ import annotations
 import numba as nb
 import numpy as np
 
-from .density import weight
+from .density import max_row, n_chunks, row_weights, weight
 
 
 @nb.njit(cache=True)
@@ -103,20 +103,25 @@ def density_divergence(x, z, vx, vz, ptr, nbr, re, dim_over_n0):
     n = x.shape[0]
     dens = np.zeros(n)
     out = np.zeros(n)
-    for i in nb.prange(n):
-        sn = 0.0
-        s = 0.0
-        for k in range(ptr[i], ptr[i + 1]):
-            j = nbr[k]
-            dx = x[j] - x[i]
-            dz = z[j] - z[i]
-            r2 = dx * dx + dz * dz
-            wij = weight(np.sqrt(r2), re)
-            sn += wij
-            if wij > 0.0:
-                s += ((vx[j] - vx[i]) * dx + (vz[j] - vz[i]) * dz) / r2 * wij
-        dens[i] = sn
-        out[i] = dim_over_n0 * s
+    nc = n_chunks(n)
+    width = max_row(ptr, n)
+    for c in nb.prange(nc):
+        w = np.empty(width)
+        for i in range(c * n // nc, (c + 1) * n // nc):
+            row_weights(i, x, z, ptr, nbr, re, w)
+            sn = 0.0
+            s = 0.0
+            a = ptr[i]
+            for k in range(ptr[i + 1] - a):
+                wij = w[k]
+                sn += wij
+                if wij > 0.0:
+                    j = nbr[a + k]
+                    dx = x[j] - x[i]
+                    dz = z[j] - z[i]
+                    s += ((vx[j] - vx[i]) * dx + (vz[j] - vz[i]) * dz) / (dx * dx + dz * dz) * wij
+            dens[i] = sn
+            out[i] = dim_over_n0 * s
     return dens, out
 
 

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numba as nb
 import numpy as np
 
-from .density import weight
+from .density import max_row, n_chunks, row_weights
 from .kinds import FLUID
 
 
@@ -17,18 +17,22 @@ def laplacian_vector(x, z, vx, vz, kind, ptr, nbr, re, coef):
     n = x.shape[0]
     lu = np.zeros(n)
     lw = np.zeros(n)
-    for i in nb.prange(n):
-        if kind[i] != FLUID:
-            continue
-        su = 0.0
-        sw = 0.0
-        for k in range(ptr[i], ptr[i + 1]):
-            j = nbr[k]
-            dx = x[j] - x[i]
-            dz = z[j] - z[i]
-            wij = weight(np.sqrt(dx * dx + dz * dz), re)
-            su += (vx[j] - vx[i]) * wij
-            sw += (vz[j] - vz[i]) * wij
-        lu[i] = coef * su
-        lw[i] = coef * sw
+    nc = n_chunks(n)
+    width = max_row(ptr, n)
+    for c in nb.prange(nc):
+        w = np.empty(width)
+        for i in range(c * n // nc, (c + 1) * n // nc):
+            if kind[i] != FLUID:
+                continue
+            su = 0.0
+            sw = 0.0
+            row_weights(i, x, z, ptr, nbr, re, w)
+            p0 = ptr[i]
+            for k in range(ptr[i + 1] - p0):
+                j = nbr[p0 + k]
+                wij = w[k]
+                su += (vx[j] - vx[i]) * wij
+                sw += (vz[j] - vz[i]) * wij
+            lu[i] = coef * su
+            lw[i] = coef * sw
     return lu, lw
