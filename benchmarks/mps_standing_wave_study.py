@@ -138,6 +138,15 @@ a time; 6 periods at dt_max 1.0 / 0.95 / 1.05 ms; jitter = KE_mode/KE at the las
   Biesel CI case (``--biesel 2 15``) at s 1: 0.841 at the default dt (0.92 ms), 0.888 / 0.952 / 0.848 / 0.937 at
   ``--set numerics.dt_max_s=`` 0.0009 / 0.00085 / 0.0007 / 0.0005 (mean 0.893, scatter +-0.06, not in order of dt);
   s 0.5: 0.825 / 0.797 / 0.820 at the first three.
+  Higher-order Laplacian in the PPE (2026-12-18, a script-level swap of the assembly, not kept): Khayyer & Gotoh
+  (2010)'s a_ij ~ r_e / r^3 (2D), and a_ij ~ w / r^2, each normalised on the square lattice like eq 17 (exact for
+  quadratic fields: a_ij = 2D f(r_ij) / sum_lattice r^2 f): R 0.952 / 0.953, T/T_lin 0.974 / 0.975 against 0.974,
+  0.9805 for the standard Laplacian (3 periods, default dt) -- more damping, a shorter period; not pursued.
+  Courant number (same day, ``--dam-break --set numerics.courant=``): 0.20 (default) 0.161 / 0.148 in 2 510
+  steps, 0.24 0.161 / 0.150 in 2 243, 0.25 (the list skin's limit) 0.168 / 0.159 in 1 930 steps; Buchner tank
+  identical (its dt sits at dt_max = 1 ms, as the standing wave's); Biesel's 0.92 ms is the celerity bound
+  courant d0 / sqrt(g H), which scales with it too (not measured).  0.25 would save 23 % of the steps of a
+  violent flow for a front 0.007 further off: left at 0.2 (a scene can ask for up to 0.25).
 
 Values of ``--set key=value`` are read as YAML (null, true, 0.95, standard); keys are dotted paths into the
 ``near_field`` options (mps/options.py).

@@ -25,6 +25,12 @@ the diagonal) is cheaper per iteration but needs more of them: 26.0 ms per solve
 per row), 105 ms without lumping; a *float32* V-cycle (hierarchy, smoother matrix and work vectors in single
 precision, the residual scaled to unit norm on the way in) keeps the iterations (8.43) and gains ~4 % (25.1 against
 25.8-27.0 ms): the sweeps are latency-bound, not bandwidth-bound.  Neither is worth its code.
+
+Also tried and dropped (same day, same dam break, first 0.1-0.2 s): a warm start extrapolated in time,
+x0 = 2 p^k - p^{k-1} (by particle id), needs as many iterations as x0 = p^k (6.96 against 6.92 per step: the
+step-to-step pressure noise is as large as its trend); a looser tolerance buys one iteration per decade (6.7 /
+5.7 / 4.8 iterations at 1e-7 / 1e-6 / 1e-5, 23.1 / 20.1 / 17.4 ms per solve), about 5 % of a step each: the
+tolerance stays 1e-7.
 """
 
 from __future__ import annotations
@@ -71,22 +77,35 @@ class CGAMG:
     """CG preconditioned by a smoothed-aggregation V-cycle, all iterations in numba (``kernels/amg.py``).
 
     pyamg builds the hierarchy (``improve_candidates=None``: on the d0 = 0.01 m dam-break matrix it gave the
-    same iteration count as pyamg's default at 70 % of the set-up time); the hierarchy is reused for
-    ``amg_reuse_steps`` steps, survives the periodic re-sorting of the particles (the first prolongator's rows
-    are permuted with them) and is rebuilt early when the unknowns change or CG needs more than twice the
-    iterations it needed fresh, plus 4 (with 1.5 times plus 2 and the strength threshold 0.05, whose fresh
-    hierarchies need only ~6 iterations, the 0.02 m dam break rebuilt every ~13 steps: 59 set-ups in its first
-    0.6 s against 15, PPE solve 11.1 against 8.7 ms/step, one thread).
+    same iteration count as pyamg's default at 70 % of the set-up time); the hierarchy is reused while it pays,
+    survives the periodic re-sorting of the particles (the first prolongator's rows are permuted with them) and
+    is rebuilt when the unknowns change, and
+
+    * ``rebuild_excess``: when the CG iterations the old hierarchy cost *beyond* the fresh one's (the first solve
+      after a set-up), summed since that set-up, reach this many (a rent-or-buy rule: a set-up costs about that
+      many iterations; measured 2026-12-18, two threads: 95 ms set-up against 0.55 ms per iteration on the
+      harbour near field, 3 517 unknowns, i.e. 174 iterations; 54 / 0.86 ms = 63 on the 0.02 m dam break, 210 /
+      2.17 ms = 97 at 0.01 m; one fixed count keeps runs reproducible, timings would not), or
+    * ``reuse_steps`` (optional): after that many solves in any case.
+
+    Before (to 2026-12-18): a rebuild after 50 solves or when CG needed more than twice the fresh iterations plus
+    4.  Near-field ms per step, two threads, same box and hour: harbour (first 20 s) 14.1 with that rule, 12.6
+    with 200 solves, 13.2 with 1000 (set-ups every ~50 solves cost 2.0 ms per step, 14 %); 0.01 m dam break
+    (first 0.2 s) 71.9 / 74.6 / 79.2 -- a fixed solve count cannot suit both, the excess count can (numbers
+    in the README's benchmark table).
     """
 
     name = "cg_amg"
 
-    def __init__(self, tol: float, reuse_steps: int, theta: float = 0.0, maxiter: int = 2000):
+    def __init__(self, tol: float, reuse_steps: int | None = None, theta: float = 0.0, maxiter: int = 2000,
+                 rebuild_excess: int = 100):
         import pyamg  # noqa: F401  (imported here: only scenes that ask for AMG pay for it)
 
         self.tol = tol
         self.strength = ("symmetric", {"theta": theta})
         self.reuse = reuse_steps
+        self.rebuild_excess = rebuild_excess
+        self._excess = 0
         self.maxiter = maxiter
         self._levels = None  # [(A, P, R)] of the last set-up, scipy matrices
         self._flat = None
@@ -130,18 +149,20 @@ class CGAMG:
             self._flat = amg.flatten(self._levels)  # the coarse pseudo-inverse: LAPACK, one thread too
         self._age = 0
         self._fresh_iters = None
+        self._excess = 0
         self.setups += 1
 
     def solve(self, A: sp.csr_matrix, b: np.ndarray, x0: np.ndarray) -> tuple[np.ndarray, int]:
-        if self._flat is None or self._age >= self.reuse or self._levels[0][0].shape != A.shape:
+        if (self._flat is None or self._levels[0][0].shape != A.shape or self._excess >= self.rebuild_excess
+                or (self.reuse is not None and self._age >= self.reuse)):
             self._setup(A)
         x = np.ascontiguousarray(x0, dtype=np.float64)
         it, res = amg.pcg_amg(*unsigned(A), b, x, self.tol, self.maxiter, *self._flat)
         self._age += 1
         if self._fresh_iters is None:
-            self._fresh_iters = max(it, 1)
-        elif it > 2 * self._fresh_iters + 4:
-            self.invalidate()  # the old hierarchy fits the flow less and less: rebuild next step
+            self._fresh_iters = it
+        else:
+            self._excess += max(it - self._fresh_iters, 0)
         self.last_iterations = it
         return x, (0 if res <= self.tol else it)
 
@@ -157,5 +178,5 @@ def make_solver(pressure_options, n_unknowns: int):
         kind = "cg_amg" if n_unknowns > AUTO_AMG_UNKNOWNS else "cg_jacobi"
     if kind == "cg_amg":
         return CGAMG(pressure_options.tolerance, pressure_options.amg_reuse_steps,
-                     pressure_options.amg_strength_theta)
+                     pressure_options.amg_strength_theta, rebuild_excess=pressure_options.amg_rebuild_excess)
     return CGJacobi(pressure_options.tolerance)

@@ -127,10 +127,12 @@ class Pressure(_Strict):
         "auto", description="PPE linear solver: CG preconditioned by a reused pyamg hierarchy (cg_amg), by "
                             "Jacobi (cg_jacobi), or auto: Jacobi below 3 000 unknowns, AMG above (measured)")
     tolerance: float = Field(1.0e-7, gt=0, lt=1, description="relative residual of the PPE solve")
-    amg_reuse_steps: int = Field(
-        50, ge=1, description="steps one AMG hierarchy is reused as preconditioner (rebuilt earlier when CG needs "
-                              "2x its fresh iterations + 4; 0.01 m dam break, 0.3 s, strength 0: 16.4 iterations/step with 50, "
-                              "15.8 with 10, for a fifth of the set-ups)")
+    amg_rebuild_excess: int = Field(
+        100, ge=1, description="rebuild the AMG hierarchy when the CG iterations it cost beyond a fresh one's, summed "
+                               "since its set-up, reach this many (a set-up costs ~60-170 iterations; mps/linsolve.py)")
+    amg_reuse_steps: int | None = Field(
+        None, ge=1, description="also rebuild after this many solves (null: only by amg_rebuild_excess; until "
+                                "2026-12-18 the default was 50 solves or 2x the fresh iterations + 4)")
     amg_strength_theta: float = Field(
         0.05, ge=0, lt=1, description="strength-of-connection threshold of the smoothed aggregation: a_ij is "
                                       "strong where |a_ij| >= theta sqrt(a_ii a_jj).  0 (pyamg's default) makes "
