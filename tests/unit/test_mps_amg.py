@@ -145,3 +145,31 @@ def test_setup_is_reproducible_and_leaves_numpys_generator_alone():
         np.random.seed(seed)
         assert after == np.random.rand()  # the global state was put back
     assert np.array_equal(xs[0], xs[1])
+
+
+def test_hierarchy_rebuilt_by_excess_iterations_only():
+    """CGAMG's rent-or-buy rule: the same matrix again costs no extra iterations (no rebuild however often it is
+    solved); a matrix the old hierarchy fits worse adds its extra iterations up, and the set-up follows the solve
+    at which they reach ``rebuild_excess``."""
+    A = _poisson(40, 30)
+    b = np.random.default_rng(9).standard_normal(A.shape[0])
+    s = CGAMG(1e-9, rebuild_excess=6)
+    for _ in range(30):
+        s.solve(A, b, np.zeros_like(b))
+    assert s.setups == 1
+    fresh = s.last_iterations
+    # a differently weighted operator: strong anisotropy the isotropic hierarchy does not know
+    nx, nz = 40, 30
+    lx = sp.diags([-1, 2, -1], [-1, 0, 1], shape=(nx, nx))
+    lz = sp.diags([-1, 2, -1], [-1, 0, 1], shape=(nz, nz))
+    B = (sp.kron(sp.identity(nz), lx) + 40.0 * sp.kron(lz, sp.identity(nx)) + 1e-3 * sp.identity(nx * nz)).tocsr()
+    B.indptr, B.indices = B.indptr.astype(np.int32), B.indices.astype(np.int32)
+    amg.diagonal_first(B.indptr, B.indices, B.data)
+    extras = []
+    while s.setups == 1:
+        assert len(extras) < 50, "never rebuilt"
+        s.solve(B, b, np.zeros_like(b))
+        if s.setups == 1:
+            extras.append(s.last_iterations - fresh)
+    # rebuilt at the first solve after the sum of the extra iterations reached 6, not earlier
+    assert sum(extras) >= 6 and sum(extras[:-1]) < 6, extras
