@@ -107,26 +107,25 @@ class CGAMG:
         self.rebuild_excess = rebuild_excess
         self._excess = 0
         self.maxiter = maxiter
-        self._levels = None  # [(A, P, R)] of the last set-up, scipy matrices
-        self._flat = None
+        self._flat = None  # the last set-up's hierarchy in flat arrays (kernels/amg.flatten)
+        self._n = 0  # its number of unknowns
         self._age = 0
         self._fresh_iters = None
         self.last_iterations = 0
         self.setups = 0
 
     def invalidate(self) -> None:
-        self._levels = self._flat = None
+        self._flat = None
 
     def permute(self, order: np.ndarray) -> None:
-        """The unknowns were renumbered, new i = old order[i]: keep the hierarchy, permute P_0's rows."""
-        if self._levels is None or len(order) != self._levels[0][0].shape[0]:
+        """The unknowns were renumbered, new i = old order[i]: keep the hierarchy, permute P_0's rows (in the flat
+        arrays, by ``kernels.amg.permute_fine``: 7.9 ms per re-sort on the harbour's 3 517 unknowns through scipy
+        and a new ``flatten`` before, most of it Python)."""
+        if self._flat is None or len(order) != self._n:
             self.invalidate()
             return
-        A0, P0, R0 = self._levels[0]
-        P0 = P0.tocsr()[order]
-        self._levels[0] = (A0, P0, P0.T.tocsr())
-        with threadpool_limits(1, user_api="blas"):
-            self._flat = amg.flatten(self._levels, cinv=self._flat[-1])
+        lev, _, _, _, _, pptr, pidx, pdat, rptr, ridx, rdat, _ = self._flat
+        amg.permute_fine(np.ascontiguousarray(order, dtype=np.int64), lev, pptr, pidx, pdat, rptr, ridx, rdat)
 
     def _setup(self, A):
         import pyamg
@@ -144,16 +143,17 @@ class CGAMG:
                                                            improve_candidates=None, strength=self.strength)
         finally:
             np.random.set_state(rng_state)
-        self._levels = [(lv.A, getattr(lv, "P", None), getattr(lv, "R", None)) for lv in ml.levels]
+        levels = [(lv.A, getattr(lv, "P", None), getattr(lv, "R", None)) for lv in ml.levels]
         with threadpool_limits(1, user_api="blas"):
-            self._flat = amg.flatten(self._levels)  # the coarse pseudo-inverse: LAPACK, one thread too
+            self._flat = amg.flatten(levels)  # the coarse pseudo-inverse: LAPACK, one thread too
+        self._n = A.shape[0]
         self._age = 0
         self._fresh_iters = None
         self._excess = 0
         self.setups += 1
 
     def solve(self, A: sp.csr_matrix, b: np.ndarray, x0: np.ndarray) -> tuple[np.ndarray, int]:
-        if (self._flat is None or self._levels[0][0].shape != A.shape or self._excess >= self.rebuild_excess
+        if (self._flat is None or self._n != A.shape[0] or self._excess >= self.rebuild_excess
                 or (self.reuse is not None and self._age >= self.reuse)):
             self._setup(A)
         x = np.ascontiguousarray(x0, dtype=np.float64)

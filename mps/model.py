@@ -260,8 +260,7 @@ class MPSModel:
     def _max_fluid_speed(self) -> float:
         """max |u_i| over the fluid particles (0 without fluid; NaN if a velocity is NaN)."""
         P = self.particles
-        f = P.kind == FLUID
-        return float(np.sqrt((P.vx[f] ** 2 + P.vz[f] ** 2).max())) if f.any() else 0.0
+        return float(kx.max_speed(P.vx, P.vz, P.kind))
 
     def _dt(self) -> float:
         vmax = self._max_fluid_speed()

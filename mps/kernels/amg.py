@@ -235,6 +235,43 @@ def pcg_amg(a0p, a0i, a0d, b, x, tol, maxiter, lev, nblk, aptr, aidx, adat, pptr
     return it, res_rel
 
 
+@nb.njit(cache=True)
+def permute_fine(order, lev, pptr, pidx, pdat, rptr, ridx, rdat):
+    """Renumber the fine unknowns (new i = old order[i]) in the flat hierarchy of :func:`flatten`, in place:
+    the rows of P_0 are reordered, the columns of R_0 = P_0^T renumbered and each R_0 row put back in increasing
+    column order -- exactly the arrays ``flatten`` gives for the hierarchy with P_0[order] (the sums of every
+    restriction therefore run in the same order: same bits).  Level 0's P and R come first in the flat arrays
+    (offsets 0); the coarser levels do not change."""
+    n = lev[0, N]
+    nnz = lev[1, PNZ]
+    p_old = pptr[0:n + 1].copy()
+    i_old = pidx[0:nnz].copy()
+    d_old = pdat[0:nnz].copy()
+    q = 0
+    for i in range(n):
+        o = order[i]
+        pptr[i] = q
+        for k in range(p_old[o], p_old[o + 1]):
+            pidx[q] = i_old[k]
+            pdat[q] = d_old[k]
+            q += 1
+    pptr[n] = q
+    inv = np.empty(n, np.int64)
+    for i in range(n):
+        inv[order[i]] = i
+    for r in range(lev[1, N]):
+        a = np.int64(rptr[r])
+        b = np.int64(rptr[r + 1])
+        cols = np.empty(b - a, np.int64)
+        for k in range(b - a):
+            cols[k] = inv[ridx[a + k]]
+        srt = np.argsort(cols)
+        vals = rdat[a:b].copy()
+        for k in range(b - a):
+            ridx[a + k] = cols[srt[k]]
+            rdat[a + k] = vals[srt[k]]
+
+
 def flatten(levels, cinv=None):
     """Flat arrays of a hierarchy given as [(A_l, P_l, R_l)] (scipy sparse; P, R unused on the coarsest level):
     (lev, nblk, aptr, aidx, adat, pptr, pidx, pdat, rptr, ridx, rdat, cinv).  ``lev`` has one row per level and

@@ -10,6 +10,22 @@ from .kinds import DUMMY, FLUID
 
 
 @nb.njit(cache=True)
+def max_speed(vx, vz, kind):
+    """max |u_i| over the fluid particles, for the Courant condition (seed eq 12): sqrt(max(u^2 + w^2)), the
+    same value as numpy's; 0 without fluid, NaN if a fluid velocity is NaN."""
+    m = 0.0
+    for i in range(vx.shape[0]):
+        if kind[i] != FLUID:
+            continue
+        s = vx[i] * vx[i] + vz[i] * vz[i]
+        if s != s:
+            return np.nan
+        if s > m:
+            m = s
+    return np.sqrt(m)
+
+
+@nb.njit(cache=True)
 def predict(x, z, vx, vz, ax, az, kind, dt):
     """u* = u + a dt, r* = r + u* dt for fluid particles (seed eqs 3-4), in place; ``a`` is the sum of the
     explicit accelerations (viscosity, gravity)."""

@@ -180,3 +180,9 @@ def shift_vectors(x, z, kind, free, re, dim_over_n0, diffusion, max_shift):
     s *= np.where(mag > max_shift, max_shift / np.where(mag > 0, mag, 1.0), 1.0)[:, None]
     s[~fl] = 0.0
     return s[:, 0], s[:, 1]
+
+
+def max_speed(vx, vz, kind):
+    """max |u_i| over fluid particles (0 without fluid; NaN propagates)."""
+    f = kind == FLUID
+    return float(np.sqrt((vx[f] ** 2 + vz[f] ** 2).max())) if f.any() else 0.0

@@ -173,3 +173,17 @@ def test_hierarchy_rebuilt_by_excess_iterations_only():
             extras.append(s.last_iterations - fresh)
     # rebuilt at the first solve after the sum of the extra iterations reached 6, not earlier
     assert sum(extras) >= 6 and sum(extras[:-1]) < 6, extras
+
+
+def test_permute_fine_equals_flatten_of_the_permuted_hierarchy():
+    """kernels.amg.permute_fine on the flat arrays gives exactly flatten() of the hierarchy with P_0[order]."""
+    A = _poisson(30, 25)
+    ml, fl = _hierarchy(A)
+    levels = [(lv.A, getattr(lv, "P", None), getattr(lv, "R", None)) for lv in ml.levels]
+    order = np.random.default_rng(11).permutation(A.shape[0])
+    P0 = levels[0][1].tocsr()[order]
+    want = amg.flatten([(levels[0][0], P0, P0.T.tocsr())] + levels[1:], cinv=fl[-1])
+    got = [np.array(a, copy=True) for a in fl]
+    amg.permute_fine(order.astype(np.int64), *got[0:1], *got[5:11])
+    for k, (g, w) in enumerate(zip(got, want)):
+        assert g.dtype == w.dtype and np.array_equal(g, w), k

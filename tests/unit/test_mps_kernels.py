@@ -154,3 +154,13 @@ def test_collision_separates_only_approaching_pairs():
     vx2 = np.array([-1.0, 1.0, 0.0])  # separating: untouched
     kx.collision(x, z, vx2, vz, kind, ptr, nbr, 0.5, 0.2, 0.1)
     np.testing.assert_allclose(vx2, [-1.0, 1.0, 0.0])
+
+
+def test_max_speed_equals_twin(cloud):
+    c = cloud
+    assert kx.max_speed(c["vx"], c["vz"], c["kind"]) == ref.max_speed(c["vx"], c["vz"], c["kind"]) > 0
+    no_fluid = np.full_like(c["kind"], WALL)
+    assert kx.max_speed(c["vx"], c["vz"], no_fluid) == ref.max_speed(c["vx"], c["vz"], no_fluid) == 0.0
+    vx = c["vx"].copy()
+    vx[np.flatnonzero(c["kind"] == FLUID)[5]] = np.nan
+    assert np.isnan(kx.max_speed(vx, c["vz"], c["kind"])) and np.isnan(ref.max_speed(vx, c["vz"], c["kind"]))
