@@ -160,8 +160,8 @@ def test_hierarchy_rebuilt_by_excess_iterations_only():
     fresh = s.last_iterations
     # a differently weighted operator: strong anisotropy the isotropic hierarchy does not know
     nx, nz = 40, 30
-    lx = sp.diags([-1, 2, -1], [-1, 0, 1], shape=(nx, nx))
-    lz = sp.diags([-1, 2, -1], [-1, 0, 1], shape=(nz, nz))
+    lx = sp.diags([-1.0, 2.0, -1.0], [-1, 0, 1], shape=(nx, nx))
+    lz = sp.diags([-1.0, 2.0, -1.0], [-1, 0, 1], shape=(nz, nz))
     B = (sp.kron(sp.identity(nz), lx) + 40.0 * sp.kron(lz, sp.identity(nx)) + 1e-3 * sp.identity(nx * nz)).tocsr()
     B.indptr, B.indices = B.indptr.astype(np.int32), B.indices.astype(np.int32)
     amg.diagonal_first(B.indptr, B.indices, B.data)
