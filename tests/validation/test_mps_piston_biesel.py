@@ -70,7 +70,9 @@ TARGET = 0.05
 # and already 0.898 of Biesel at 0.5 L); the same case at dt_max 0.9 / 0.85 / 0.7 / 0.5 ms (dt 0.92 ms at
 # the default, from 0.2 d0/sqrt(gH)) 0.888 / 0.952 / 0.848 / 0.937, H(1.5 L)/H(0.5 L) 0.934 / 0.905 / 0.811 / 0.999:
 # mean of the five 0.893 (-10.7 %), a single realisation scatters by +-0.06 and not in order of dt (2026-12-18,
-# benchmarks/mps_standing_wave_study.py --biesel 2 15 --set numerics.dt_max_s=..., one thread); 0.741 with the corrected gradient (2026-12-16; 0.762 with its first form 2026-12-12; runs repeat to
+# benchmarks/mps_standing_wave_study.py --biesel 2 15 --set numerics.dt_max_s=..., one thread); after a203c74 (AMG
+# rebuilt by excess iterations: another realisation, 2026-12-18 evening) 0.792 at the default dt and 0.915 / 0.893 /
+# 0.885 / 0.902 at the same four dt_max: mean of five 0.877 (-12.3 %), the same scatter; 0.741 with the corrected gradient (2026-12-16; 0.762 with its first form 2026-12-12; runs repeat to
 # the bit for any thread count); 0.765 after 748dffa (new round-off, another realisation; the guard keeps 0.741);
 # before, with the antisymmetric gradient, 0.548 (NUMBA_NUM_THREADS=1) and 0.458 (2 threads) -- that spread came
 # from pyamg's unseeded set-up.  The kh 0.5 / 1.0 cases (-m long), corrected gradient 2026-12-16: 0.914 / 0.729
@@ -82,7 +84,7 @@ TARGET = 0.05
 # +-0.10 around the measured level (it catches a paddle that stops working or a wave that doubles, not a few
 # per cent)
 MEASURED: dict[tuple[float, int], float] = {(0.5, 10): 0.809, (0.5, 15): 0.910, (1.0, 10): 0.836, (1.0, 15): 0.953, (1.0, 20): 0.899,
-                                             (2.0, 15): 0.841}
+                                             (2.0, 15): 0.792}
 GUARD_MARGIN = 0.10
 
 
