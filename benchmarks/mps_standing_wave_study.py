@@ -147,6 +147,19 @@ a time; 6 periods at dt_max 1.0 / 0.95 / 1.05 ms; jitter = KE_mode/KE at the las
   identical (its dt sits at dt_max = 1 ms, as the standing wave's); Biesel's 0.92 ms is the celerity bound
   courant d0 / sqrt(g H), which scales with it too (not measured).  0.25 would save 23 % of the steps of a
   violent flow for a front 0.007 further off: left at 0.2 (a scene can ask for up to 0.25).
+  Pressure stage position (2026-12-18 evening, ``--set numerics.pressure_stage_theta=T``; one thread, two runs at a
+  time): the seed's PPE at r* = r_k + dt u* takes a wave's restoring force one step ahead, v_{k+1} = v_k - dt w^2
+  (x_k + dt v_k), so the amplitude falls by sqrt(det) = sqrt(1 - theta w^2 dt^2) per step, exp(-pi theta w dt)
+  per period (theta = 1 now); theta = 0 (PPE at r_k, then r_{k+1} = r_k + dt u_{k+1}) is symplectic Euler.
+  Predicted theta = 1 losses per period: standing wave (w 4.76 / s, dt 1 ms) 0.985, CI nest (w 8.98, dt 1.65 ms)
+  0.954, Biesel CI (w 19.4, dt 0.92 ms) 0.945.  Measured, theta 1 / 0: standing wave R 0.974 / 0.981 (3 periods,
+  T/T_lin 0.9805 both); ``--biesel 2 15`` 0.964 at theta 0 with H(1.5 L)/H(0.5 L) 0.998 (the paddle at t + dt
+  during the pressure stage; with it theta of the way, the default, the CI test gave 0.952 / 0.896), against
+  0.792 / 0.88 at theta 1; ``--nest`` 0.913 / 0.938 at 1 L / 2 L (the CI test with the paddle theta of the way:
+  0.979 / 0.925) against 0.872 / 0.806; ``--hydrostatic`` 0.9807, std 0.0022 (0.9813, 0.0029); ``--dam-break``
+  0.168 / 0.157 in 2 776 steps, 4 spray particles removed (0.161 / 0.148); ``--dam-break-wall`` through, max 4.83
+  m/s, min dt 1 ms, P1 mean [3, 6] 0.364 (0.351).  Adopted: theta = 0 is the default (README "Why the pressure
+  stage at r_k").
 
 Values of ``--set key=value`` are read as YAML (null, true, 0.95, standard); keys are dotted paths into the
 ``near_field`` options (mps/options.py).

@@ -50,6 +50,9 @@
 #   at the apron end 5.1e-3 ... 5.9e-3 (mean 5.5e-3).  Earlier defaults, one run each: 4.9e-3 (2026-12-16),
 #   6.0e-3 (2026-12-12), 8.8e-4 with the antisymmetric gradient, whose waves lost a quarter of their height
 #   between the paddle and the wall.
+#   2026-12-18 evening, the pressure stage at r_k (numerics.pressure_stage_theta = 0, the default since; README):
+#   q at the crest 7.25e-3 m3/s/m (95 % 6.94e-3 ... 7.50e-3, 4 of 4 waves), 1.37 x EurOtop, 1.82 x Goda; apron end
+#   6.4e-3.  The wave now reaches the wall with less loss, and the simulated q moves further above both formulas.
 #
 # Expected run time: 3.5-6 min for the whole nest (far field ~5 s, near field 11 200 steps at dt = 1e-3 s) with
 # NUMBA_NUM_THREADS=1 while another job uses the other core.

@@ -45,11 +45,17 @@
 #   Near field 4 min 53 s on one thread (the box ran 1.6x slower that day than on 12-16).
 #   2026-12-18 later (AMG hierarchy rebuilt by excess iterations: another realisation): q_crest = 8.75e-2
 #   (6 of 8 waves; 0.44 of EurOtop, 0.72 of Goda), q_apron_end = 3.25e-2.
+#   2026-12-18 evening, the pressure stage at r_k (numerics.pressure_stage_theta = 0, the default since; README):
+#   q_crest = 8.75e-2 (95 % 3.9e-2 ... 1.4e-1; 7 of 8 waves; 0.44 of EurOtop, 0.72 of Goda), q_apron_end = 3.75e-2
+#   -- unchanged: here the paddle is only 0.77 wavelengths from the wall, so the time-step damping the change
+#   removed (exp(-pi w dt) per period) had little room to act; the low q is the breaking on the foreshore at
+#   d0 = 0.3 m (Hm0 = 8 d0), not yet isolated.
 #
 # Run time (end to end, `flume-nest run cases/harbour.yaml --out DIR` or benchmarks/nest_harbour.py): idle box,
 # 2026-12-16: 132.5 s (far field 1.1 s, coupler 0.05 s, near field 130.7 s for 15 007 steps, 2.9e5 fluid
 # particle-steps/s).  Earlier, on a shared box at load 8-14: 17-22 min.  2026-12-18 (a 1.6x slower box), same
 # hour: 224 s (near field 219 s, 15 190 steps, 14.4 ms/step) against 260 s for b8cd6f6 (247 s, 15 004, 16.5).
+# 2026-12-18 evening (theta = 0; a faster hour of the box): 198 s (near field 193 s, 15 001 steps).
 name: harbour
 description: Prototype harbour seawall transect, 12 m offshore, 1/40 foreshore, vertical seawall at h = 4.2 m with Rc = 1.5 m, apron and drainage weir; JONSWAP Hm0 = 2.5 m, Tp = 9 s
 far_field:

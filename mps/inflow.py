@@ -85,15 +85,21 @@ class InflowWall:
     def dt_limit(self, courant_d0: float) -> float:
         return np.inf if self.u_max == 0 else courant_d0 / self.u_max
 
-    def move(self, P, t_old: float, t_new: float) -> None:
-        """Impose the block's position and velocity at t_new (explicit stage); committed by ``commit``."""
+    def move(self, P, t_old: float, t_new: float, theta: float = 1.0) -> None:
+        """Impose the block's velocity at t_new and its position theta of the way to t_new (explicit stage;
+        theta < 1: ``place`` completes the move after the pressure stage); committed by ``commit``."""
         U1 = self.velocity(t_new)
         self._S_new = self.S + 0.5 * (self.velocity(t_old) + U1) * (t_new - t_old)
         self._U_new = U1
         idx = self._indices(P)
-        P.x[idx] = self.x_ref + self.sign * self._S_new
+        S_now = self._S_new if theta == 1.0 else self.S + theta * (self._S_new - self.S)
+        P.x[idx] = self.x_ref + self.sign * S_now
         P.vx[idx] = self.sign * U1
         P.vz[idx] = 0.0
+
+    def place(self, P) -> None:
+        """Put the block at the position of the last ``move`` (after a pressure stage at theta < 1)."""
+        P.x[self._indices(P)] = self.x_ref + self.sign * self._S_new
 
     # ---- after a good step: columns past the opening become fluid, new columns behind -----------------------
 

@@ -3,12 +3,14 @@
 One step (seed eqs 2-13):
 
 1. neighbour list at r^k (background cells, seed §2.3.5) with a skin of 0.5 d0;
-2. explicit stage (eqs 3-4): the explicit terms the scene asks for (gravity; viscosity eqs 17-18) give u*, r*;
-   moving walls take their position and velocity at t + dt;
-3. implicit stage: number density n* at r* (eq 16), free surface n* < beta n0 (eq 19), PPE (eq 10, with the
-   selected source term and optional weak compressibility) solved by preconditioned CG;
-4. correction (eqs 6, 11, 13) with the selected gradient model; particle shifting (kernels/shifting.py), particle
-   collision and the wall contact guard (kernels/wall_guard.py), each optional;
+2. explicit stage (eqs 3-4): the explicit terms the scene asks for (gravity; viscosity eqs 17-18) give u*, and
+   the particles move to r_k + theta dt u* (``numerics.pressure_stage_theta``: 1 is the seed's r*, the default
+   0 keeps r_k); moving walls take their velocity at t + dt and stand theta of the way there;
+3. implicit stage: number density n at those positions (eq 16), free surface n < beta n0 (eq 19), PPE (eq 10,
+   with the selected source term and optional weak compressibility) solved by preconditioned CG;
+4. correction (eqs 6, 11, 13) with the selected gradient model, ending at r_{k+1} = r_k + dt u_{k+1} for every
+   theta (moving walls at t + dt); particle shifting (kernels/shifting.py), particle collision and the wall
+   contact guard (kernels/wall_guard.py), each optional;
 5. after a good step: crossing counters, outflow removal (ids of recycled particles go to their inflow's pool),
    inflow columns past their opening become fluid with new columns behind (mps.inflow), and the particle ledger
    initial + inflow - outflow = current fluid, exactly;
@@ -133,6 +135,7 @@ class MPSModel:
         self.nu = opt.fluid.kinematic_viscosity_m2_s
         self.beta = opt.pressure.surface_beta
         self.courant = nm.courant
+        self.theta = nm.pressure_stage_theta
         self.dt_max = min(nm.dt_max_s, 0.125 * d0**2 / self.nu) if self.nu > 0 else nm.dt_max_s
 
         self.particles = build_particles(opt)
@@ -198,6 +201,13 @@ class MPSModel:
             from .inflow import InflowWall
 
             self.inflows = [InflowWall(f, INFLOW_CODE + k, self) for k, f in enumerate(opt.inflows)]
+        # a pressure stage before the end of the step (theta < 1) sees the moving walls part of the way too;
+        # they are put at r_{k+1} after the correction
+        self.walls_to_place = []
+        if self.theta < 1.0:
+            if self.wavemaker is not None:
+                self.walls_to_place.append(self.wavemaker.place)
+            self.walls_to_place += [lambda w=w: w.place(self.particles) for w in self.inflows]
         self.n_initial_particles = P.n
         self.next_pid = int(P.pid.max()) + 1
 
@@ -309,11 +319,11 @@ class MPSModel:
         az = np.zeros(P.n)
         for term in self.explicit_terms:
             term.add(self, ax, az)
-        kx.predict(P.x, P.z, P.vx, P.vz, ax, az, P.kind, dt)
+        kx.predict(P.x, P.z, P.vx, P.vz, ax, az, P.kind, dt, self.theta * dt)
         if self.wavemaker is not None:
-            self.wavemaker.move(self.t + dt)
+            self.wavemaker.move(self.t + dt, self.theta)
         for w in self.inflows:
-            w.move(P, self.t, self.t + dt)
+            w.move(P, self.t, self.t + dt, self.theta)
         vstar = self._max_fluid_speed()
         if not np.isfinite(vstar):
             raise Diverged(f"near field: non-finite velocity after the explicit stage at t = {self.t:.4f} s")
@@ -322,7 +332,9 @@ class MPSModel:
         c2 = _time.perf_counter()
         tm["explicit"] += c2 - c1
 
-        # implicit stage (eqs 10, 19)
+        # implicit stage (eqs 10, 19) at r_k + theta dt u*: theta = 0 (default) is symplectic Euler, the wave's
+        # restoring force at r_k; the seed's theta = 1 (r*) damps a mode of frequency w by exp(-pi w dt) per
+        # period (README "Why the pressure stage at r_k")
         m = self.n_active
         n_star, div_star = self.source.densities(self)
         free = kp.free_surface(n_star, m, self.beta * self.n0)
@@ -354,7 +366,9 @@ class MPSModel:
         p_hat = None if getattr(self.gradient, "own_p_hat", False) else \
             kg.pressure_min(P.x, P.z, P.p, P.kind, self.ptr, self.nbr, self.re_n)
         gx, gz = self.gradient(P.x, P.z, P.p, p_hat, P.kind, self.ptr, self.nbr, self.re_n, self.grad_coef)
-        kg.correct(P.x, P.z, P.vx, P.vz, gx, gz, P.kind, dt / self.rho, dt)
+        kg.correct(P.x, P.z, P.vx, P.vz, gx, gz, P.kind, dt / self.rho, dt, (1.0 - self.theta) * dt)
+        for place in self.walls_to_place:
+            place()
         if self.shifting is not None:
             diffusion = self.shifting.coefficient * self.d0 * self._max_fluid_speed() * dt
             s = ks.shift(P.x, P.z, P.kind, free, self.ptr, self.nbr, self.re_n, self.grad_coef, diffusion,

@@ -181,6 +181,9 @@ class Numerics(_Strict):
     dt_min_s: float = Field(1.0e-7, gt=0, description="a run whose dt falls below this stops")
     re_density: float = Field(3.1, gt=1, le=5, description="r_e / d0 for number density and gradient")
     re_laplacian: float = Field(3.1, gt=1, le=5, description="r_e / d0 for the Laplacian (viscosity, PPE)")
+    pressure_stage_theta: float = Field(
+        0.0, ge=0, le=1, description="where the pressure stage sees the particles: r_k + theta dt u* (1: the "
+                                     "seed's predicted positions; 0: r_k, symplectic Euler)")
 
 
 class GaugeProbe(_Strict):
@@ -347,6 +350,10 @@ class NearField(_Strict):
                 raise ValueError(f"fluid_regions[{k}] reaches outside the domain")
             if min(x1 - x0, z1 - z0) < d0:
                 raise ValueError(f"fluid_regions[{k}] is thinner than particle_spacing_m")
+        if self.numerics.pressure_stage_theta < 1.0 and self.pressure.source != "mixed":
+            raise ValueError(f"numerics.pressure_stage_theta = {self.numerics.pressure_stage_theta} needs "
+                             "pressure.source: mixed (the 'standard' source sees the velocity only through the "
+                             "predicted positions)")
         names = set()
         for k, p in enumerate(self.probes):
             if p.name in names:

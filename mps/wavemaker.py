@@ -5,7 +5,9 @@ displacement X_k(t) and velocity V_k(t).  A paddle particle at rest height z bel
 particles above the top layer follow the top layer, below the bottom one the bottom layer (a rigid piston is
 one layer).  Positions and velocities are interpolated linearly in time and imposed at t + dt in the explicit
 stage, so the wall velocity enters the viscous term, the velocity divergence of the mixed PPE source and the
-collision model consistently.  Without a stroke file the paddle stands still.
+collision model consistently.  With ``numerics.pressure_stage_theta`` < 1 the pressure stage sees the fluid at
+r_k + theta dt u*, and the paddle there too: ``move`` puts it at X_k + theta (X_{k+1} - X_k) (velocity V_{k+1}) and
+``place`` moves it on to X_{k+1} after the correction.  Without a stroke file the paddle stands still.
 
 Active absorption (``absorption: true``; linear long-wave correction, Schäffer & Klopman 2000 in its simplest
 form): the surface elevation eta_m measured just in front of the paddle face is compared with the target
@@ -54,6 +56,8 @@ class MovingWall:
         self.err_mean = 0.0
         self.x_corr_range = [0.0, 0.0]
         self.tau = opt.absorption_drift_time_s
+        self._X_placed = 0.0  # displacement the paddle stands at (it starts at rest, X = 0)
+        self._X_new = None
         if opt.stroke_file is not None:
             with xr.open_dataset(opt.stroke_file) as ds:
                 for v in ("z_layer", "X", "V"):
@@ -82,7 +86,9 @@ class MovingWall:
     def dt_limit(self, courant_d0: float) -> float:
         return np.inf if self.t is None or self.vmax == 0 else courant_d0 / self.vmax
 
-    def move(self, t: float) -> None:
+    def move(self, t: float, theta: float = 1.0) -> None:
+        """Displacement and velocity at t (the end of the step); the paddle is put at theta of the way there
+        (``place`` completes the move)."""
         if self.t is None:
             return
         if t > self.t[-1] + 1e-9:
@@ -115,8 +121,19 @@ class MovingWall:
         self._t_last = t
         # particles may have been re-sorted: find the paddle by its permanent ids
         idx = self._indices(P)
-        P.x[idx] = self.x_rest + X[self.layer]
+        X_now = X if theta == 1.0 else self._X_placed + theta * (X - self._X_placed)
+        P.x[idx] = self.x_rest + X_now[self.layer]
         P.vx[idx] = V[self.layer]
+        self._X_new = X
+        self._X_placed = X_now
+
+    def place(self) -> None:
+        """Put the paddle at the displacement of the last ``move`` (after a pressure stage at theta < 1)."""
+        if self._X_new is None:
+            return
+        P = self._model_particles
+        P.x[self._indices(P)] = self.x_rest + self._X_new[self.layer]
+        self._X_placed = self._X_new
 
     @property
     def _model_particles(self):

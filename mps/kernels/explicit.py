@@ -26,16 +26,17 @@ def max_speed(vx, vz, kind):
 
 
 @nb.njit(cache=True)
-def predict(x, z, vx, vz, ax, az, kind, dt):
-    """u* = u + a dt, r* = r + u* dt for fluid particles (seed eqs 3-4), in place; ``a`` is the sum of the
-    explicit accelerations (viscosity, gravity)."""
+def predict(x, z, vx, vz, ax, az, kind, dt, theta_dt):
+    """u* = u + a dt, r* = r + theta dt u* for fluid particles (seed eqs 3-4 at theta = 1), in place; ``a`` is the
+    sum of the explicit accelerations (viscosity, gravity).  ``theta_dt`` = theta dt places the pressure stage:
+    theta = 1 is the seed's (the PPE at the predicted positions), theta = 0 keeps r^k (see gradient.correct)."""
     for i in range(x.shape[0]):
         if kind[i] != FLUID:
             continue
         vx[i] += ax[i] * dt
         vz[i] += az[i] * dt
-        x[i] += vx[i] * dt
-        z[i] += vz[i] * dt
+        x[i] += vx[i] * theta_dt
+        z[i] += vz[i] * theta_dt
 
 
 @nb.njit(cache=True, parallel=True)

@@ -94,14 +94,16 @@ def gradient_antisymmetric(x, z, p, p_hat, kind, ptr, nbr, re, dim_over_n0):
 
 
 @nb.njit(cache=True)
-def correct(x, z, vx, vz, gx, gz, kind, dt_over_rho, dt):
-    """du** = -(dt/rho) grad p (seed eq 6); r_{k+1} = r* + du** dt (seed eq 11); fluid only, in place."""
+def correct(x, z, vx, vz, gx, gz, kind, dt_over_rho, dt, lag_dt):
+    """du** = -(dt/rho) grad p (seed eq 6); r_{k+1} = r* + du** dt + lag_dt u* (seed eq 11 at lag_dt = 0);
+    fluid only, in place.  lag_dt = (1 - theta) dt completes the move the predictor left out (explicit.predict),
+    so that r_{k+1} = r_k + dt u_{k+1} for every theta."""
     for i in range(x.shape[0]):
         if kind[i] != FLUID:
             continue
         dux = -dt_over_rho * gx[i]
         duz = -dt_over_rho * gz[i]
+        x[i] += dux * dt + vx[i] * lag_dt
+        z[i] += duz * dt + vz[i] * lag_dt
         vx[i] += dux
         vz[i] += duz
-        x[i] += dux * dt
-        z[i] += duz * dt

@@ -186,3 +186,13 @@ def max_speed(vx, vz, kind):
     """max |u_i| over fluid particles (0 without fluid; NaN propagates)."""
     f = kind == FLUID
     return float(np.sqrt((vx[f] ** 2 + vz[f] ** 2).max())) if f.any() else 0.0
+
+
+def predict_correct(x, z, vx, vz, ax, az, gx, gz, kind, dt, dt_over_rho, theta):
+    """explicit.predict then gradient.correct for fluid particles: u* = u + a dt, r* = r + theta dt u*,
+    du = -(dt/rho) grad p, u' = u* + du, r' = r* + dt du + (1 - theta) dt u*; new arrays (x, z, vx, vz)."""
+    f = kind == FLUID
+    us = np.where(f, vx + ax * dt, vx), np.where(f, vz + az * dt, vz)
+    du = np.where(f, -dt_over_rho * gx, 0.0), np.where(f, -dt_over_rho * gz, 0.0)
+    move = [np.where(f, theta * dt * u + dt * d + (1 - theta) * dt * u, 0.0) for u, d in zip(us, du)]
+    return x + move[0], z + move[1], us[0] + du[0], us[1] + du[1]

@@ -164,3 +164,24 @@ def test_max_speed_equals_twin(cloud):
     vx = c["vx"].copy()
     vx[np.flatnonzero(c["kind"] == FLUID)[5]] = np.nan
     assert np.isnan(kx.max_speed(vx, c["vz"], c["kind"])) and np.isnan(ref.max_speed(vx, c["vz"], c["kind"]))
+
+
+@pytest.mark.parametrize("theta", [1.0, 0.5, 0.0])
+def test_predict_correct_equal_twin_and_end_at_r_plus_dt_u(cloud, theta):
+    """Predictor + correction at any pressure-stage position theta: the twin's result, and for every theta
+    r_{k+1} = r_k + dt u_{k+1} (only where the pressure stage sees the particles changes); walls untouched."""
+    c = cloud
+    rng = np.random.default_rng(3)
+    n = len(c["x"])
+    ax, az, gx, gz = (rng.normal(size=n) for _ in range(4))
+    x, z, vx, vz = c["x"].copy(), c["z"].copy(), c["vx"].copy(), c["vz"].copy()
+    dt, dtr = 0.01, 0.5
+    kx.predict(x, z, vx, vz, ax, az, c["kind"], dt, theta * dt)
+    kg.correct(x, z, vx, vz, gx, gz, c["kind"], dtr, dt, (1.0 - theta) * dt)
+    want = ref.predict_correct(c["x"], c["z"], c["vx"], c["vz"], ax, az, gx, gz, c["kind"], dt, dtr, theta)
+    for got, w in zip((x, z, vx, vz), want):
+        np.testing.assert_allclose(got, w, rtol=0, atol=1e-14)
+    f = c["kind"] == FLUID
+    np.testing.assert_allclose(x[f], c["x"][f] + dt * vx[f], rtol=0, atol=1e-14)
+    np.testing.assert_allclose(z[f], c["z"][f] + dt * vz[f], rtol=0, atol=1e-14)
+    assert np.array_equal(x[~f], c["x"][~f]) and np.array_equal(vx[~f], c["vx"][~f])

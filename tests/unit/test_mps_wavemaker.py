@@ -49,6 +49,26 @@ def test_paddle_follows_stroke(tmp_path):
     assert np.count_nonzero(m.particles.kind == FLUID) == m.n_fluid0
 
 
+@pytest.mark.parametrize("theta", [0.0, 0.5])
+def test_paddle_stands_theta_of_the_way_during_the_pressure_stage(tmp_path, theta):
+    """numerics.pressure_stage_theta < 1: ``move`` puts the paddle theta of the way from X(t_k) to X(t_k+1)
+    (velocity V(t_k+1)), ``place`` at X(t_k+1)."""
+    m = _model(tmp_path, absorption=False)
+    wm = m.wavemaker
+    P = m.particles
+    idx = wm._indices(P)
+    x_rest = wm.x_rest.copy()
+    wm.move(0.1)
+    wm.place()
+    tt = np.linspace(0.0, 1.0, 201)  # the stroke table of _model, interpolated linearly in time
+    X0, X1 = (float(np.interp(t, tt, 0.01 * np.sin(2 * np.pi * tt))) for t in (0.1, 0.102))
+    wm.move(0.102, theta)
+    np.testing.assert_allclose(P.x[idx] - x_rest, X0 + theta * (X1 - X0), atol=1e-12)
+    np.testing.assert_allclose(P.vx[idx], 0.02 * np.pi * np.cos(2 * np.pi * 0.102), rtol=1e-3)
+    wm.place()
+    np.testing.assert_allclose(P.x[idx] - x_rest, X1, atol=1e-12)
+
+
 def test_absorption_feeds_back_measured_elevation(tmp_path):
     m, wm, X = _paddle_after_run(tmp_path, absorption=True)
     # the displacement is the stroke plus the integrated correction, the velocity the stroke's plus u_c

@@ -24,6 +24,15 @@ d0 = 0.01 m (h/d0 = 15, L/d0 = 68, H/d0 = 2.8), dt_max 2e-3 s, a 3.2 m flume, 3 
 ``FULL`` (``-m long``): the same waves at d0 = 0.0075 m (h/d0 = 20, L/d0 = 90) -- a resolution step, the CI
 case already being the issue's statement (2 L).
 
+Which is closer (2026-12-18 evening, the pressure stage at r_k, numerics.pressure_stage_theta = 0, the default
+since; README "Why the pressure stage at r_k"): the flexible wall at both gauges, 0.979 / 0.925 against the
+piston's 0.858 / 0.835 at 1 L / 2 L -- the gap is Biesel's: the flux-matched piston feeds only the depth mean of
+the far field's velocity and makes (H/S)_Biesel / kh = 0.943 of its height (evanescent modes take the rest of
+the flux), the flexible wall feeds the Nwogu profile.  The flexible wall meets the 10 % target at CI size; the
+piston misses it by about that factor.  What the MPS still loses: the seed's pressure stage at the predicted
+positions r* had damped every mode of frequency w by exp(-pi w dt) per period (0.954 here, at dt = 1.65 ms),
+which was most of the 0.943 per L below.
+
 Which is closer (2026-12-16, corrected gradient; both kinds at CI size in the default suite): at 1 L the flexible
 wall (0.898 against the piston's 0.850, whose Biesel shortfall 0.943 is about that gap: the flexible wall feeds
 the Nwogu profile, the piston only its depth mean, and evanescent modes take the difference); at 2 L the piston
@@ -57,7 +66,11 @@ H_mps / H_far at 1 L, 2 L (far field 28.2, 28.0 mm):
   FULL flexible 0.483, 0.357 and 0.462, 0.312 (two runs: 3 242 / 3 314 steps -- not reproducible at this
        size: pyamg's set-up drew an unseeded random vector, fixed since);
        piston 0.476, 0.356 and 0.495, 0.349 (3 242 / 3 275 steps)
-The 10 % target is missed at both sizes (strict xfail with these numbers; guards hold the lowest measured
+  CI   with the pressure stage at r_k (theta = 0, the default since 2026-12-18 evening): flexible 0.979, 0.925
+       (H_mps 27.60 / 25.87 mm; a first run with the paddle at t + dt during the pressure stage 0.913, 0.938);
+       piston 0.858, 0.835 -- the flexible CI target is MET, the piston's still missed (Biesel's 0.943);
+  FULL with theta = 0 (-m long, 5 243 steps): flexible 0.926, 0.960; piston 0.882, 0.906 -- both MET at 2 L
+Until then (theta = 1): the 10 % target is missed at both sizes (strict xfail with these numbers; guards hold the lowest measured
 level).  The loss is the MPS's own and falls with both d0 and dt: about half the height is missing already
 at 1 L, then 25-38 % goes over the next wavelength; d0 0.01 -> 0.0075 m raised the 2 L ratio 0.30 -> 0.31-0.36,
 dt_max 2e-3 -> 1e-3 s 0.30 -> 0.35.  It is not the coupler's (its stroke follows linear theory for the
@@ -234,9 +247,14 @@ KINDS = ("flexible", "piston")
 # of all runs with the corrected gradient, the 2 L guards move up to these runs; after a203c74 (AMG rebuilt by
 # excess iterations: the same tolerance, another realisation, 2026-12-18 evening): flexible 0.872, 0.806; piston
 # 0.808, 0.757 -- the guards hold the lowest runs with shifting
-MEASURED_CI = {"flexible": (0.851, 0.806), "piston": (0.808, 0.757)}
+# with the pressure stage at r_k (numerics.pressure_stage_theta = 0, the default since 2026-12-18 evening; README
+# "Why the pressure stage at r_k"): flexible 0.979, 0.925; piston 0.858, 0.835 (and flexible 0.913, 0.938 in a
+# first run whose paddle stood at t + dt during the pressure stage); the guards hold the lowest of these
+MEASURED_CI = {"flexible": (0.913, 0.925), "piston": (0.858, 0.835)}
 # FULL with shifting (-m long, 2026-12-18): flexible 0.927, 0.869; piston 0.870, 0.828 (5 243 steps)
-MEASURED_FULL = {"flexible": (0.927, 0.869), "piston": (0.870, 0.828)}
+# FULL with the pressure stage at r_k (theta = 0, 2026-12-18 evening): flexible 0.926, 0.960; piston 0.882, 0.906 --
+# both inside the 10 % target at 2 L
+MEASURED_FULL = {"flexible": (0.926, 0.960), "piston": (0.882, 0.906)}
 GUARD_MARGIN = 0.05
 
 
@@ -283,19 +301,14 @@ def test_ci_size_piston_holds_its_measured_level(ci_runs):
     _guard(ci_runs["piston"], MEASURED_CI["piston"])
 
 
-@pytest.mark.xfail(strict=True, reason="missed (measured, h/d0 = 15, L/d0 = 68, H/d0 = 2.8, dt_max 2e-3): "
-                   "H_mps / H_far at 2 L = 0.806 / 0.822 flexible in two realisations with particle shifting (0.872 / 0.851 at 1 L; smooth MPS "
-                   "decay 0.943 per L), 0.625 / 0.750 in two realisations without (0.898 / 0.887 at 1 L; 0.86-0.87 "
-                   "per L; 0.395 / 0.548 with the antisymmetric gradient); target 0.9 ... 1.1; "
-                   "the MPS loses the height on the way and at the paddle at this resolution")
 def test_ci_nest_height_two_wavelengths_from_wall_within_10_percent(ci_runs):
     assert ci_runs["flexible"]["g2L"]["ratio"] == pytest.approx(1.0, abs=0.10)
 
 
-@pytest.mark.xfail(strict=True, reason="missed: H_mps / H_far at 2 L = 0.757 / 0.807 for the piston at CI size "
-                                       "in two realisations with particle shifting (0.808 / 0.865 at 1 L), "
-                                       "0.702 / 0.746 in two realisations "
-                                       "without (0.850 / 0.890 at 1 L; 0.302 antisymmetric)")
+@pytest.mark.xfail(strict=True, reason="missed: H_mps / H_far at 2 L = 0.835 for the piston at CI size with the "
+                                       "pressure stage at r_k (0.858 at 1 L): the flux-matched piston makes "
+                                       "Biesel's 0.943 of the far field's height (evanescent modes), the MPS "
+                                       "loses a few per cent more; 0.757 / 0.807 with the seed's r* (theta = 1)")
 def test_ci_size_piston_two_wavelengths_from_wall_within_10_percent(ci_runs):
     assert ci_runs["piston"]["g2L"]["ratio"] == pytest.approx(1.0, abs=0.10)
 
@@ -307,10 +320,6 @@ def test_full_nest_height_holds_its_measured_level(full_runs, kind):
 
 
 @pytest.mark.long
-@pytest.mark.xfail(strict=True, reason="missed (measured, h/d0 = 20, L/d0 = 90, H/d0 = 3.7, dt_max 2e-3): "
-                   "H_mps / H_far at 2 L = 0.869 flexible, 0.828 piston with particle shifting (0.927 / 0.870 "
-                   "at 1 L); 0.708 / 0.699 without (0.766 / 0.816 at 1 L); antisymmetric: 0.31-0.36 at 2 L; "
-                   "target 0.9 ... 1.1")
 @pytest.mark.parametrize("kind", KINDS)
 def test_full_nest_height_two_wavelengths_from_wall_within_10_percent(full_runs, kind):
     assert full_runs[kind]["g2L"]["ratio"] == pytest.approx(1.0, abs=0.10)

@@ -35,6 +35,9 @@ dt_max (min dt 1.0e-3 s), max fluid speed 5.60 m/s, fluid 800/800; P1 first-impa
 0.351 (experiment 0.628).  ``benchmarks/mps_standing_wave_study.py --dam-break-wall`` with shifting gave 5.11 m/s
 at s = 2 and 5.60 m/s at s = 1 (one run each), against 9-61 m/s without: presumably shifting keeps apart the
 close pairs that used to fling single particles (not isolated further).
+With the pressure stage at r_k (numerics.pressure_stage_theta = 0, the default since 2026-12-18 evening): 1 501
+steps, min dt 1.0e-3 s, max fluid speed 4.83 m/s, fluid 800/800; P1 first-impact raw peak 0.734 at 3.979 (smoothed
+0.371 at 3.882), overall raw peak 1.290 at 5.871 (smoothed 0.638), mean over [3, 6] 0.364 (experiment 0.628).
 """
 
 from __future__ import annotations

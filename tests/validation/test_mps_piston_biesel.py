@@ -83,8 +83,20 @@ TARGET = 0.05
 # (H = 1 d0); with the antisymmetric gradient they were 0.343, 0.326, 0.355, 0.589, 0.509.  The guard holds
 # +-0.10 around the measured level (it catches a paddle that stops working or a wave that doubles, not a few
 # per cent)
-MEASURED: dict[tuple[float, int], float] = {(0.5, 10): 0.809, (0.5, 15): 0.910, (1.0, 10): 0.836, (1.0, 15): 0.953, (1.0, 20): 0.899,
-                                             (2.0, 15): 0.792}
+# Gauge estimator (2026-12-18 evening, theta = 1, a script around this flume): the column-top gauge (highest
+# particle within d0, + d0/2) against volume gauges sum_i d0^2 W(x_i - x_g) (hat of half-width 1-3 d0): the same
+# first-harmonic heights within the +-0.05 scatter of a realisation (1 L: 0.792 top, 0.843-0.870 volume; at dt_max
+# 0.9 ms 0.915 top, 0.878-0.943 volume); the top gauge sits 0.2-0.3 d0 below the volume level, a constant that
+# cancels in H.  Not the cause of the low ratios; the gauge stays.
+# With the pressure stage at r_k (numerics.pressure_stage_theta = 0, the default since 2026-12-18 evening; README "Why
+# the pressure stage at r_k"): (2.0, 15) 0.952, H(1.5 L)/H(0.5 L) 0.896 (a first run with the paddle at t + dt during
+# the pressure stage: 0.964, 0.998) -- inside 5 %, by a margin smaller than one realisation's scatter
+# -m long at theta = 0 (same evening, one thread): 0.886 / 0.887 (kh 0.5, h/d0 10 / 15; H(1.5 L)/H(0.5 L) 0.797 /
+# 0.890), 0.830 / 0.984 / 0.883 (kh 1, h/d0 10 / 15 / 20; 0.897 / 0.908 / 1.040): kh 1 at h/d0 15 and kh 2 meet 5 %,
+# the rest miss as before -- long waves (w dt small) lost little to the r* pressure stage; at H = 1-2 d0 their
+# loss is elsewhere (not isolated)
+MEASURED: dict[tuple[float, int], float] = {(0.5, 10): 0.886, (0.5, 15): 0.887, (1.0, 10): 0.830, (1.0, 15): 0.984, (1.0, 20): 0.883,
+                                             (2.0, 15): 0.952}
 GUARD_MARGIN = 0.10
 
 

@@ -23,7 +23,8 @@ s = 1: the MPS wave loses less on its way to the wall): q at the crest 6.88e-3 m
 4 of 4 waves), sim/EurOtop 1.30, sim/Goda 1.72 (1.38 / 1.28 with the spectral Hm0, T_m-1,0).
 Over four realisations (dt_max 1.0 / 0.95 / 1.05 / 0.9 ms, ``flume-nest sweep``, one thread each; the first is
 this test's run, to the bit): q at the crest 6.88e-3 / 6.32e-3 / 6.37e-3 / 6.63e-3, mean 6.55e-3 (sd 4 %),
-sim/EurOtop 1.20-1.30, sim/Goda 1.58-1.72.
+sim/EurOtop 1.20-1.30, sim/Goda 1.58-1.72.  2026-12-18 evening, the pressure stage at r_k (theta = 0, the default
+since): q at the crest 7.25e-3 m3/s/m (95 % 6.94e-3 ... 7.50e-3, 4 of 4 waves), sim/EurOtop 1.37, sim/Goda 1.82.
 """
 
 from __future__ import annotations
