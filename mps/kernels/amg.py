@@ -277,8 +277,8 @@ def flatten(levels, cinv=None):
     (lev, nblk, aptr, aidx, adat, pptr, pidx, pdat, rptr, ridx, rdat, cinv).  ``lev`` has one row per level and
     a closing row (its VOFF is the number of unknowns of all levels); ``nblk`` the smoother blocks per level;
     level matrices get their diagonal first.  Level 0's A is not stored (the solve passes the step's matrix);
-    cinv is the row-major pseudo-inverse of the coarsest A (pass the previous one to skip recomputing it when
-    only level 0 was renumbered)."""
+    cinv is the row-major inverse of the coarsest A (``coarse_inverse``; pass the previous one to skip recomputing
+    it when only level 0 was renumbered)."""
     import scipy.sparse as sp
 
     nlev = len(levels)
@@ -312,13 +312,30 @@ def flatten(levels, cinv=None):
         return np.ascontiguousarray(np.concatenate(arrs) if arrs else np.zeros(1), dtype=dt)
 
     if cinv is None:
-        cinv = np.ascontiguousarray(np.linalg.pinv(A[-1].toarray()).ravel())
+        cinv = np.ascontiguousarray(coarse_inverse(A[-1].toarray()).ravel())
     u = np.uint32  # unsigned indices: no wrap-around tests in the loops (kernels/neighbours.build_list)
     return (lev, nblk,
             cat([M.indptr for M in A], u), cat([M.indices for M in A], u), cat([M.data for M in A], np.float64),
             cat([M.indptr for M in Ps], u), cat([M.indices for M in Ps], u), cat([M.data for M in Ps], np.float64),
             cat([M.indptr for M in Rs], u), cat([M.indices for M in Rs], u), cat([M.data for M in Rs], np.float64),
             cinv)
+
+
+def coarse_inverse(A):
+    """Dense inverse of the coarsest level's matrix: by Cholesky (it is symmetric positive definite whenever the
+    water has a free surface or a Dirichlet row), else the pseudo-inverse (a singular, all-Neumann block).  The
+    SVD of ``pinv`` had cost 58 ms per AMG set-up on the harbour (33 set-ups: 3 % of the near field), Cholesky
+    ~1/10 of it."""
+    import scipy.linalg as sl
+
+    try:
+        c = sl.cho_factor(A, lower=True, check_finite=False)
+    except np.linalg.LinAlgError:
+        return np.linalg.pinv(A)
+    piv = np.diag(c[0]) ** 2
+    if piv.min() <= 1e-12 * piv.max():  # numerically singular: a round-off pivot, not a factor
+        return np.linalg.pinv(A)
+    return sl.cho_solve(c, np.eye(A.shape[0]), check_finite=False)
 
 
 def sp_csr(M):

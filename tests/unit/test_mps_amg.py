@@ -187,3 +187,16 @@ def test_permute_fine_equals_flatten_of_the_permuted_hierarchy():
     amg.permute_fine(order.astype(np.int64), *got[0:1], *got[5:11])
     for k, (g, w) in enumerate(zip(got, want)):
         assert g.dtype == w.dtype and np.array_equal(g, w), k
+
+
+def test_coarse_inverse_is_the_inverse_or_the_pseudo_inverse():
+    """Cholesky inverse of an SPD coarse matrix equals numpy's inverse; a singular (all-Neumann) one falls back
+    to the pseudo-inverse."""
+    rng = np.random.default_rng(5)
+    M = rng.normal(size=(60, 60))
+    A = M @ M.T + 60 * np.eye(60)
+    np.testing.assert_allclose(amg.coarse_inverse(A), np.linalg.inv(A), rtol=0, atol=1e-12 * np.abs(np.linalg.inv(A)).max())
+    n = 40
+    L = 2 * np.eye(n) - np.eye(n, k=1) - np.eye(n, k=-1)
+    L[0, 0] = L[-1, -1] = 1.0  # 1D Neumann Laplacian: constants in its null space
+    np.testing.assert_allclose(amg.coarse_inverse(L), np.linalg.pinv(L), atol=1e-10)
