@@ -158,7 +158,12 @@ a time; 6 periods at dt_max 1.0 / 0.95 / 1.05 ms; jitter = KE_mode/KE at the las
   0.792 / 0.88 at theta 1; ``--nest`` 0.913 / 0.938 at 1 L / 2 L (the CI test with the paddle theta of the way:
   0.979 / 0.925) against 0.872 / 0.806; ``--hydrostatic`` 0.9807, std 0.0022 (0.9813, 0.0029); ``--dam-break``
   0.168 / 0.157 in 2 776 steps, 4 spray particles removed (0.161 / 0.148); ``--dam-break-wall`` through, max 4.83
-  m/s, min dt 1 ms, P1 mean [3, 6] 0.364 (0.351).  Adopted: theta = 0 is the default (README "Why the pressure
+  m/s, min dt 1 ms, P1 mean [3, 6] 0.364 (0.351).  Robustness at theta 0: ``--dam-break --set numerics.courant=``
+  0.19 / 0.195 / 0.20 / 0.205 / 0.21 all ran through, front 0.166 / 0.162 / 0.168 / 0.172 / 0.164 (a = 2.25 in);
+  ``--dam-break-wall`` at courant 0.19 / 0.21 identical (dt = dt_max throughout); 6 periods at dt_max 1.0 / 0.95
+  / 1.05 ms: R 0.972 / 0.972 / 0.975, T/T_lin 0.978-0.981, KE_mode/KE 0.77-0.88 at the last peaks (no jitter
+  growth) -- the same as theta 1's 0.973 / 0.985 / 0.960 over 6 periods: in this slow mode (w dt = 0.005) the
+  predicted gain, 1.5 % per period, is inside the scatter.  Adopted: theta = 0 is the default (README "Why the pressure
   stage at r_k").
 
 Values of ``--set key=value`` are read as YAML (null, true, 0.95, standard); keys are dotted paths into the

@@ -70,6 +70,12 @@ H_mps / H_far at 1 L, 2 L (far field 28.2, 28.0 mm):
        (H_mps 27.60 / 25.87 mm; a first run with the paddle at t + dt during the pressure stage 0.913, 0.938);
        piston 0.858, 0.835 -- the flexible CI target is MET, the piston's still missed (Biesel's 0.943);
   FULL with theta = 0 (-m long, 5 243 steps): flexible 0.926, 0.960; piston 0.882, 0.906 -- both MET at 2 L
+  CI flexible at theta = 0, other realisations (benchmarks/mps_standing_wave_study.py --nest --set
+       numerics.dt_max_s=0.0019 / 0.0021): 0.909, 0.938 / 0.861, 0.907 -- at 2 L 0.907-0.938 over three runs;
+       benchmarks/nest_wave_decay_study.py (19 gauges, 0.25-2.5 L): the MPS height decays 0.992 per L (0.943 at
+       theta = 1), the energy flux 0.983; the fitted ratio at the paddle is 0.922, so what is left is lost at the
+       paddle, not on the way.  The stroke is not the cause: its layer velocities are 0.96-1.02 of Airy's for
+       the section's own elevation, in phase within 0.001 rad (stroke.nc of that run)
 Until then (theta = 1): the 10 % target is missed at both sizes (strict xfail with these numbers; guards hold the lowest measured
 level).  The loss is the MPS's own and falls with both d0 and dt: about half the height is missing already
 at 1 L, then 25-38 % goes over the next wavelength; d0 0.01 -> 0.0075 m raised the 2 L ratio 0.30 -> 0.31-0.36,

@@ -94,7 +94,11 @@ TARGET = 0.05
 # -m long at theta = 0 (same evening, one thread): 0.886 / 0.887 (kh 0.5, h/d0 10 / 15; H(1.5 L)/H(0.5 L) 0.797 /
 # 0.890), 0.830 / 0.984 / 0.883 (kh 1, h/d0 10 / 15 / 20; 0.897 / 0.908 / 1.040): kh 1 at h/d0 15 and kh 2 meet 5 %,
 # the rest miss as before -- long waves (w dt small) lost little to the r* pressure stage; at H = 1-2 d0 their
-# loss is elsewhere (not isolated)
+# loss is elsewhere (not isolated).  kh 0.5, h/d0 10 (H = 1 d0) at theta 0, one run each (benchmarks/
+# mps_standing_wave_study.py --biesel 0.5 10 --set ...): shifting off 0.913 (H(1.5 L)/H(0.5 L) 0.884), A = 1 0.838
+# (0.947), A = 2 0.886 (0.797), A = 4 0.815 (0.865), dt_max 0.5 ms 0.896 (0.785): no order in A or dt, and H/S at
+# 0.5 L alone spans 0.406-0.501 (Biesel 0.499) -- at H = 1 d0 one realisation scatters by +-10 %, which hides any
+# cause of a few per cent
 MEASURED: dict[tuple[float, int], float] = {(0.5, 10): 0.886, (0.5, 15): 0.887, (1.0, 10): 0.830, (1.0, 15): 0.984, (1.0, 20): 0.883,
                                              (2.0, 15): 0.952}
 GUARD_MARGIN = 0.10
