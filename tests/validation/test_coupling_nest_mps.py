@@ -69,6 +69,8 @@ H_mps / H_far at 1 L, 2 L (far field 28.2, 28.0 mm):
   CI   with the pressure stage at r_k (theta = 0, the default since 2026-12-18 evening): flexible 0.979, 0.925
        (H_mps 27.60 / 25.87 mm; a first run with the paddle at t + dt during the pressure stage 0.913, 0.938);
        piston 0.858, 0.835 -- the flexible CI target is MET, the piston's still missed (Biesel's 0.943);
+       after c068a5c (another realisation): flexible 0.970, 0.914; piston 0.855, 0.901 (the piston inside 10 %
+       at 2 L by 0.001: at CI size it sits on the edge, the flexible wall is closer at both gauges in every run);
   FULL with theta = 0 (-m long, 5 243 steps): flexible 0.926, 0.960; piston 0.882, 0.906 -- both MET at 2 L
   CI flexible at theta = 0, other realisations (benchmarks/mps_standing_wave_study.py --nest --set
        numerics.dt_max_s=0.0019 / 0.0021): 0.909, 0.938 / 0.861, 0.907 -- at 2 L 0.907-0.938 over three runs;
@@ -255,8 +257,9 @@ KINDS = ("flexible", "piston")
 # 0.808, 0.757 -- the guards hold the lowest runs with shifting
 # with the pressure stage at r_k (numerics.pressure_stage_theta = 0, the default since 2026-12-18 evening; README
 # "Why the pressure stage at r_k"): flexible 0.979, 0.925; piston 0.858, 0.835 (and flexible 0.913, 0.938 in a
-# first run whose paddle stood at t + dt during the pressure stage); the guards hold the lowest of these
-MEASURED_CI = {"flexible": (0.913, 0.925), "piston": (0.858, 0.835)}
+# first run whose paddle stood at t + dt during the pressure stage); after c068a5c (Cholesky coarse inverse: new
+# round-off, another realisation) flexible 0.970, 0.914; piston 0.855, 0.901; the guards hold the lowest of these
+MEASURED_CI = {"flexible": (0.913, 0.914), "piston": (0.855, 0.835)}
 # FULL with shifting (-m long, 2026-12-18): flexible 0.927, 0.869; piston 0.870, 0.828 (5 243 steps)
 # FULL with the pressure stage at r_k (theta = 0, 2026-12-18 evening): flexible 0.926, 0.960; piston 0.882, 0.906 --
 # both inside the 10 % target at 2 L
@@ -311,10 +314,9 @@ def test_ci_nest_height_two_wavelengths_from_wall_within_10_percent(ci_runs):
     assert ci_runs["flexible"]["g2L"]["ratio"] == pytest.approx(1.0, abs=0.10)
 
 
-@pytest.mark.xfail(strict=True, reason="missed: H_mps / H_far at 2 L = 0.835 for the piston at CI size with the "
-                                       "pressure stage at r_k (0.858 at 1 L): the flux-matched piston makes "
-                                       "Biesel's 0.943 of the far field's height (evanescent modes), the MPS "
-                                       "loses a few per cent more; 0.757 / 0.807 with the seed's r* (theta = 1)")
+# The piston at CI size with the pressure stage at r_k: 0.835 at 2 L in the first realisation (a strict xfail then),
+# 0.901 after c068a5c (new round-off) -- inside the target by 0.001, i.e. ON THE EDGE: another realisation may
+# turn this red; re-measure and mark it with the number then (0.757 / 0.807 with the seed's r*, theta = 1)
 def test_ci_size_piston_two_wavelengths_from_wall_within_10_percent(ci_runs):
     assert ci_runs["piston"]["g2L"]["ratio"] == pytest.approx(1.0, abs=0.10)
 

@@ -90,7 +90,9 @@ TARGET = 0.05
 # cancels in H.  Not the cause of the low ratios; the gauge stays.
 # With the pressure stage at r_k (numerics.pressure_stage_theta = 0, the default since 2026-12-18 evening; README "Why
 # the pressure stage at r_k"): (2.0, 15) 0.952, H(1.5 L)/H(0.5 L) 0.896 (a first run with the paddle at t + dt during
-# the pressure stage: 0.964, 0.998) -- inside 5 %, by a margin smaller than one realisation's scatter
+# the pressure stage: 0.964, 0.998) -- inside 5 %, by a margin smaller than one realisation's scatter; after
+# c068a5c (Cholesky coarse inverse: new round-off, another realisation) 0.928, H(1.5 L)/H(0.5 L) 0.920 (0.5 L:
+# 1.02 of Biesel) -- outside again: mean of the three theta = 0 runs 0.948, on the 5 % edge
 # -m long at theta = 0 (same evening, one thread): 0.886 / 0.887 (kh 0.5, h/d0 10 / 15; H(1.5 L)/H(0.5 L) 0.797 /
 # 0.890), 0.830 / 0.984 / 0.883 (kh 1, h/d0 10 / 15 / 20; 0.897 / 0.908 / 1.040): kh 1 at h/d0 15 and kh 2 meet 5 %,
 # the rest miss as before -- long waves (w dt small) lost little to the r* pressure stage; at H = 1-2 d0 their
@@ -100,7 +102,7 @@ TARGET = 0.05
 # 0.5 L alone spans 0.406-0.501 (Biesel 0.499) -- at H = 1 d0 one realisation scatters by +-10 %, which hides any
 # cause of a few per cent
 MEASURED: dict[tuple[float, int], float] = {(0.5, 10): 0.886, (0.5, 15): 0.887, (1.0, 10): 0.830, (1.0, 15): 0.984, (1.0, 20): 0.883,
-                                             (2.0, 15): 0.952}
+                                             (2.0, 15): 0.928}
 GUARD_MARGIN = 0.10
 
 
