@@ -71,7 +71,8 @@ H_mps / H_far at 1 L, 2 L (far field 28.2, 28.0 mm):
        piston 0.858, 0.835 -- the flexible CI target is MET, the piston's still missed (Biesel's 0.943);
        after c068a5c (another realisation): flexible 0.970, 0.914; piston 0.855, 0.901 (the piston inside 10 %
        at 2 L by 0.001: at CI size it sits on the edge, the flexible wall is closer at both gauges in every run);
-  FULL with theta = 0 (-m long, 5 243 steps): flexible 0.926, 0.960; piston 0.882, 0.906 -- both MET at 2 L
+  FULL with theta = 0 (-m long, 5 243 steps): flexible 0.926, 0.960; piston 0.882, 0.906 -- both MET at 2 L;
+       after c068a5c flexible 0.945, 0.974; piston 0.884, 0.949
   CI flexible at theta = 0, other realisations (benchmarks/mps_standing_wave_study.py --nest --set
        numerics.dt_max_s=0.0019 / 0.0021): 0.909, 0.938 / 0.861, 0.907 -- at 2 L 0.907-0.938 over three runs;
        benchmarks/nest_wave_decay_study.py (19 gauges, 0.25-2.5 L): the MPS height decays 0.992 per L (0.943 at
@@ -262,7 +263,8 @@ KINDS = ("flexible", "piston")
 MEASURED_CI = {"flexible": (0.913, 0.914), "piston": (0.855, 0.835)}
 # FULL with shifting (-m long, 2026-12-18): flexible 0.927, 0.869; piston 0.870, 0.828 (5 243 steps)
 # FULL with the pressure stage at r_k (theta = 0, 2026-12-18 evening): flexible 0.926, 0.960; piston 0.882, 0.906 --
-# both inside the 10 % target at 2 L
+# both inside the 10 % target at 2 L; after c068a5c (another realisation): flexible 0.945, 0.974; piston 0.884, 0.949
+# (the guards keep the first, lower run)
 MEASURED_FULL = {"flexible": (0.926, 0.960), "piston": (0.882, 0.906)}
 GUARD_MARGIN = 0.05
 
