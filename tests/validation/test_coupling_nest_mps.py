@@ -81,8 +81,8 @@ H_mps / H_far at 1 L, 2 L (far field 28.2, 28.0 mm):
        the section's own elevation, in phase within 0.001 rad (stroke.nc of that run).  The MPS wave runs fast:
        the first-harmonic phase over the 19 gauges gives k = 0.964 k_lin, c = 1.037 c_lin (the far field 0.998;
        the standing wave's period is 0.978 T_lin), and a flux-driven paddle makes a wave lower by about c_lin / c
-       (the long-wave limit H = 2 Q / c): ~0.96 of the 0.92 at the paddle.  Why the MPS wave is fast (the
-       Dirichlet rows at the surface?) is not isolated
+       (the long-wave limit H = 2 Q / c): ~0.96 of the 0.92 at the paddle.  Why the MPS wave is fast is not
+       isolated (not the second Dirichlet row: beta 0.92 left the standing wave's period at 0.979 T_lin)
 Until then (theta = 1): the 10 % target is missed at both sizes (strict xfail with these numbers; guards hold the lowest measured
 level).  The loss is the MPS's own and falls with both d0 and dt: about half the height is missing already
 at 1 L, then 25-38 % goes over the next wavelength; d0 0.01 -> 0.0075 m raised the 2 L ratio 0.30 -> 0.31-0.36,
