@@ -145,7 +145,7 @@ class CGAMG:
             np.random.set_state(rng_state)
         levels = [(lv.A, getattr(lv, "P", None), getattr(lv, "R", None)) for lv in ml.levels]
         with threadpool_limits(1, user_api="blas"):
-            self._flat = amg.flatten(levels)  # the coarse pseudo-inverse: LAPACK, one thread too
+            self._flat = amg.flatten(levels)  # the coarse inverse (amg.coarse_inverse): LAPACK, one thread too
         self._n = A.shape[0]
         self._age = 0
         self._fresh_iters = None
