@@ -118,6 +118,30 @@ _GRADIENTS = {"standard": kg.gradient_standard, "antisymmetric": kg.gradient_ant
               "corrected": gradient_corrected}
 
 
+def escape_bounds(domain, d0: float) -> tuple[float, float, float, float]:
+    """(x_lo, x_hi, z_lo, z_hi): a fluid particle whose centre is beyond these has escaped the domain.
+
+    The particles sit on the global lattice ((i + 1/2) d0, (k + 1/2) d0) (mps/geometry.py), so a wall whose face
+    is a domain edge has its first row of centres on the first lattice line *outside* the edge: d0/2 beyond it
+    when the edge is on a cell face k d0, up to 3 d0/2 beyond it otherwise (x_max = 3.22 m with d0 = 0.015 m:
+    the wall row stands at 3.2325 m, the water can rest against it at 3.2175 m).  The bound is that row's line,
+    so a particle pressed against a wall is never taken for an escape, whatever the edge's offset from the
+    lattice (a bound fixed at d0/2 beyond the edge stopped the Buchner tank at d0 = H/40 with a particle still
+    in front of the wall's first row)."""
+    eps = 1e-9 * d0
+
+    def above(edge):  # the first lattice centre line beyond the edge, and at least d0/2 beyond it
+        c = (np.floor((edge + eps) / d0 - 0.5) + 1.5) * d0
+        return max(c, edge + 0.5 * d0)
+
+    def below(edge):  # the same on the low side
+        c = (np.ceil((edge - eps) / d0 - 0.5) - 0.5) * d0
+        return min(c, edge - 0.5 * d0)
+
+    return (float(below(domain.x_min_m)), float(above(domain.x_max_m)),
+            float(below(domain.z_min_m)), float(above(domain.z_max_m)))
+
+
 class MPSModel:
     def __init__(self, opt: NearField):
         self.opt = opt
@@ -152,6 +176,8 @@ class MPSModel:
         self.celerity = float(np.sqrt(g * (zf.max() - zf.min() + d0))) if g > 0 else 0.0
         if self.celerity > 0:
             self.dt_max = min(self.dt_max, self.courant * d0 / self.celerity)
+
+        self.escape_bounds = escape_bounds(opt.domain, d0)
 
         # background cells over everything that can hold a particle
         self.r_list = self.re_l + SKIN * d0
@@ -441,13 +467,12 @@ class MPSModel:
                 i = int(np.flatnonzero(~np.isfinite(a))[0])
                 raise Diverged(f"near field: {name} became non-finite at t = {self.t + dt:.4f} s "
                                f"(particle {P.pid[i]}, near x = {backup_pos(P, i)})")
-        # escaped = the particle centre passed the domain edge by more than d0/2, i.e. beyond the centres of
-        # the first wall row when the edge is a wall face (a particle touching a wall is not an escape)
-        d = self.opt.domain
-        tol = 0.5 * self.d0
+        # escaped = the particle centre passed the centres of the lattice row just outside a domain edge
+        # (escape_bounds: the first wall row when the edge is a wall face; a particle touching a wall is not
+        # an escape)
+        x_lo, x_hi, z_lo, z_hi = self.escape_bounds
         f = P.kind == FLUID
-        out = f & ((P.x < d.x_min_m - tol) | (P.x > d.x_max_m + tol) | (P.z < d.z_min_m - tol)
-                   | (P.z > d.z_max_m + tol))
+        out = f & ((P.x < x_lo) | (P.x > x_hi) | (P.z < z_lo) | (P.z > z_hi))
         for _, path in self.outflows:  # leaving through an outflow is not an escape
             if out.any():
                 out &= ~path.contains_points(np.column_stack([P.x, P.z]))
