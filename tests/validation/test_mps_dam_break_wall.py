@@ -38,6 +38,15 @@ close pairs that used to fling single particles (not isolated further).
 With the pressure stage at r_k (numerics.pressure_stage_theta = 0, the default since 2026-12-18 evening): 1 501
 steps, min dt 1.0e-3 s, max fluid speed 4.83 m/s, fluid 800/800; P1 first-impact raw peak 0.734 at 3.979 (smoothed
 0.371 at 3.882), overall raw peak 1.290 at 5.871 (smoothed 0.638), mean over [3, 6] 0.364 (experiment 0.628).
+Finer (2026-12-18 late, ``benchmarks/mps_standing_wave_study.py --dam-break-wall --set particle_spacing_m=D``, one
+thread): H/40 (3 200 particles) first stopped at t = 1.114 s as "escaped" with a particle at x = 3.2275 m still in
+front of the right wall's first row (3.2325 m: 3.22 m is off the 0.015 m lattice), a false stop of the old fixed
+d0/2 bound, fixed by mps/model.py ``escape_bounds``; since: through, 1 851 steps, min dt 5.1e-4 s, max 5.83 m/s, P1
+mean [3, 6] 0.350.  H/60 (7 200): through, 2 887 steps, min dt 3.0e-4 s, max 6.77 m/s, P1 mean 0.381.  The mean does
+not converge towards the experiment's 0.63: at H/20 the simulated P1 rises slowly from 0.19 (t sqrt(g/H) 2.5-3) to
+0.47 (5.5-6) where the experiment holds 0.53-0.58 from the impact on (a probe radius of d0 instead of r_e gives
+the same), i.e. less water piles against the wall early -- the same thin, fast surge tongue that puts the front of
+tests/validation/test_mps_dam_break.py ~16 % ahead of Martin & Moyce (not isolated further).
 """
 
 from __future__ import annotations

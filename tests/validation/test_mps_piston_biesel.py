@@ -101,7 +101,13 @@ TARGET = 0.05
 # (0.947), A = 2 0.886 (0.797), A = 4 0.815 (0.865), dt_max 0.5 ms 0.896 (0.785): no order in A or dt, and H/S at
 # 0.5 L alone spans 0.406-0.501 (Biesel 0.499) -- at H = 1 d0 one realisation scatters by +-10 %, which hides any
 # cause of a few per cent
-MEASURED: dict[tuple[float, int], float] = {(0.5, 10): 0.886, (0.5, 15): 0.887, (1.0, 10): 0.830, (1.0, 15): 0.984, (1.0, 20): 0.883,
+# kh 0.5 at h/d0 = 20 (H = 2 d0; added 2026-12-18 late, benchmarks/mps_standing_wave_study.py --biesel 0.5 20, one
+# thread, 17 591 particles, 8 497 steps, 490 s): 0.891, H(1.5 L)/H(0.5 L) 0.915, H/S at 0.5 L 0.936 of Biesel -- the
+# same 0.89 as at h/d0 10 and 15: at kh 0.5 the deficit does not shrink with d0 between H = 1 and 2 d0.  The
+# paddle makes ~0.98 of Biesel (0.5 L extrapolated back with the decay) and the wave loses ~8 % per wavelength,
+# the linear long-wave damping of the near field (a standing wave at kh 0.47 loses 6.5 % per period at h/d0 15,
+# 5 % at 30: benchmarks/mps_standing_wave_study.py, "Long waves")
+MEASURED: dict[tuple[float, int], float] = {(0.5, 10): 0.886, (0.5, 15): 0.887, (0.5, 20): 0.891, (1.0, 10): 0.830, (1.0, 15): 0.984, (1.0, 20): 0.883,
                                              (2.0, 15): 0.928}
 GUARD_MARGIN = 0.10
 
@@ -169,9 +175,9 @@ def _xfail_if_missed(kh, R):
     return []
 
 
-# CI: the cheapest case (short waves, small flume).  Long: kh = 0.5 at h/d0 = 10 and 15, kh = 1 at 10, 15 and 20.
+# CI: the cheapest case (short waves, small flume).  Long: kh = 0.5 at h/d0 = 10, 15 and 20, kh = 1 at 10, 15 and 20.
 CI_CASES = [(2.0, 15)]
-LONG_CASES = [(0.5, 10), (0.5, 15), (1.0, 10), (1.0, 15), (1.0, 20)]
+LONG_CASES = [(0.5, 10), (0.5, 15), (0.5, 20), (1.0, 10), (1.0, 15), (1.0, 20)]
 
 
 def _params(cases, long: bool):

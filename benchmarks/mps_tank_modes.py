@@ -1,0 +1,150 @@
+"""First sloshing mode of a closed MPS tank of any length and depth: frequency and damping against linear theory,
+and the velocity noise of still water.  A study tool (nothing asserted), beside benchmarks/mps_standing_wave_study.py,
+whose tank is fixed to the test's 1 m x 0.3 m.
+
+    python benchmarks/mps_tank_modes.py mode L_M H_M D0_M A_M [--periods 3] [--settle S] [--set KEY=VALUE ...]
+    python benchmarks/mps_tank_modes.py still [--length 1.0] [--depth 0.3] [--d0 0.02] [--duration 4] [--set ...]
+
+``mode``: still water h deep in a tank L long (walls both sides and below, default numerics), optionally held
+still for ``--settle`` s, then given the linear first mode's velocity field at eta = 0 (amplitude a):
+u = -s sin(kx) cosh(kz), w = s cos(kx) sinh(kz), s = a omega / sinh(kh), k = pi / L.  The mode amplitude
+A(t) = sum u_i phi_i / sum phi_i^2 (phi = sin(kx) cosh(kz)) is fitted over the whole record with
+A = exp(-sigma t) (c cos(w t) + d sin(w t)) + e (scipy curve_fit from w = omega_lin); the line gives w/omega_lin and
+the amplitude ratio per period exp(-2 pi sigma / w).  ``still``: no wave; the rms fluid speed of the top three
+rows, the interior and the bottom five rows every second (the noise the scheme keeps in still water).
+
+Measured 2026-12-18 (one thread, two runs at a time; defaults; "x / y" = dt_max 1.0 / 0.99 ms, i.e. two
+realisations):
+  L 2 m, h 0.3 m (kh 0.47), d0 0.02 m (h/d0 15), amplitude a / d0 = 0.25: 0.919 / 0.566 per period; 0.375: 0.645;
+  0.5: 0.804 / 0.774 (0.800 at 1.01 ms; 0.833 after 2 s of settling); 0.75: 0.923; 1.0: 0.929 (0.938 settled);
+  1.5: 0.931 / 0.932 (0.942 at 1.01 ms); 2.0: 0.932.  So two regimes: below a ~ 0.75 d0 (H < 1.5 d0) an
+  amplitude-independent loss (the velocity amplitude falls by ~0.005 m/s per half period whatever a) dominates and
+  single runs scatter widely; above a ~ d0 the loss is linear, ~6.5 % per period at kh 0.47.
+  The same long wave at a = 1.5 d0: dt_max 0.5 / 2 ms 0.935 / 0.916; mixed_gamma 0 / 0.03 0.917 / 0.931;
+  corrected_stabiliser 0.25 / 0.5 / 1.5: 0.935, 0.944 / 0.944, 0.946, 0.942 / 0.921 (s = 1 default: 0.931, 0.932,
+  0.942); surface_beta 0.8 0.917; clamp_negative false 0.928; shifting null 0.893; viscosity false 0.927 / 0.916.
+  At d0 0.01 m (h/d0 30): a = 1.5 / 3 d0 0.950 / 0.945, w/omega_lin 1.012 / 1.013 (1.014-1.027 at h/d0 15):
+  the linear loss falls slowly with d0 (6.5 -> 5 % per period) and no option tried removes it.
+  Frequency at h/d0 15 (d0 0.02 m, a 0.01 m, one run each): w/omega_lin 1.017 / 1.025 / 1.029 / 1.035 / 1.059 /
+  1.040 at kh 0.47 / 0.63 / 0.94 / 1.57 / 1.88 / 3.14 (L x h 2 x 0.3, 1 x 0.2, 1 x 0.3, 1 x 0.5, 0.5 x 0.3, 0.6 x
+  0.6 m): the MPS wave is 2-6 % fast at this resolution, as the nest's 19-gauge phase fit says (3.7 %).
+  ``still`` (L 1 m, h 0.3 m, d0 0.02 m, 4 s): rms speed top three rows / interior / bottom five at 2-4 s: defaults
+  0.057-0.069 / 0.014-0.018 / 0.009-0.014 m/s (0.13-0.16 sqrt(g d0) at the surface); shifting null 0.099-0.121 /
+  0.038-0.051; surface_beta 0.8 0.036-0.043; clamp_negative false 0.040-0.044; corrected_stabiliser 0 0.31-0.36;
+  2: 0.074-0.081; gradient standard 0.092-0.111; viscosity false, dt_max 0.5 ms, tolerance 1e-9, mixed_gamma 0 /
+  0.03, eigen floor 0.25 / 1, shifting coefficient 1 / 4, r_e 2.6 all within 0.040-0.125.  The surface rows of still water keep a jitter of
+  ~0.1 sqrt(g d0): a wave whose orbital speed is not well above it (H of a spacing or two) loses a fixed amount per
+  period to it, which is why the Biesel runs at H = 1-2 d0 scatter by +-10 % (tests/validation/test_mps_piston_biesel.py).
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import yaml
+from scipy.optimize import curve_fit
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+
+from coupling.sweep import set_dotted  # noqa: E402
+from mps.kernels.kinds import FLUID  # noqa: E402
+from mps.model import MPSModel  # noqa: E402
+from mps.options import NearField  # noqa: E402
+
+G = 9.81
+
+
+def tank(length: float, depth: float, d0: float, duration: float, sets: list[str]) -> NearField:
+    top = 2 * depth + 0.1
+    d = {"duration_s": duration, "particle_spacing_m": d0,
+         "domain": {"x_min_m": 0.0, "x_max_m": length, "z_min_m": 0.0, "z_max_m": top},
+         "fluid_regions": [{"box_m": [0.0, length, 0.0, depth]}],
+         "walls": [{"box_m": [-0.1, 0.0, -0.1, top]}, {"box_m": [length, length + 0.1, -0.1, top]},
+                   {"box_m": [-0.1, length + 0.1, -0.1, 0.0]}],
+         "probes": [{"kind": "count", "name": "n_fluid"}]}
+    for s in sets:
+        key, _, val = s.partition("=")
+        set_dotted(d, key, yaml.safe_load(val), f"--set {s}")
+    return NearField.model_validate(d)
+
+
+def run_mode(length, depth, d0, a, periods, settle, sets) -> str:
+    k = np.pi / length
+    omega = np.sqrt(G * k * np.tanh(k * depth))
+    m = MPSModel(tank(length, depth, d0, periods * 2 * np.pi / omega + settle, sets))
+    c = time.perf_counter()
+    while m.t < settle:
+        m.step()
+    P = m.particles
+    f = P.kind == FLUID
+    s = a * omega / np.sinh(k * depth)
+    P.vx[f] += -s * np.sin(k * P.x[f]) * np.cosh(k * P.z[f])
+    P.vz[f] += s * np.cos(k * P.x[f]) * np.sinh(k * P.z[f])
+    t, amp = [], []
+    while m.t < m.t_end:
+        m.step()
+        P = m.particles
+        f = P.kind == FLUID
+        phi = np.sin(k * P.x[f]) * np.cosh(k * P.z[f])
+        t.append(m.t - settle)
+        amp.append(float(np.sum(P.vx[f] * phi) / np.sum(phi * phi)))
+    t, amp = np.array(t), np.array(amp)
+
+    def model(t, w, sig, cc, dd, e):
+        return np.exp(-sig * t) * (cc * np.cos(w * t) + dd * np.sin(w * t)) + e
+
+    p, _ = curve_fit(model, t, amp, p0=[omega, 0.05, amp[0], 0.0, 0.0])
+    return (f"mode L={length} h={depth} d0={d0} a={a} kh={k * depth:.3f} settle={settle} {' '.join(sets)} | "
+            f"w/omega_lin {p[0] / omega:.4f} | ratio/period {np.exp(-2 * np.pi * p[1] / p[0]):.3f} | "
+            f"steps {m.step_count} | wall {time.perf_counter() - c:.0f} s")
+
+
+def run_still(length, depth, d0, duration, sets) -> str:
+    m = MPSModel(tank(length, depth, d0, duration, sets))
+    out = []
+    nxt = 1.0
+    while m.t < m.t_end:
+        m.step()
+        if m.t >= nxt:
+            P = m.particles
+            f = P.kind == FLUID
+            z = P.z[f]
+            v2 = P.vx[f] ** 2 + P.vz[f] ** 2
+            top = z.max()
+            rms = [np.sqrt(v2[sel].mean()) for sel in
+                   (z > top - 3 * d0, (z <= top - 3 * d0) & (z >= 5 * d0), z < 5 * d0)]
+            out.append(f"t={m.t:.1f}: top3 {rms[0]:.4f} mid {rms[1]:.4f} bot5 {rms[2]:.4f}")
+            nxt += 1.0
+    return f"still L={length} h={depth} d0={d0} {' '.join(sets) or 'defaults'} | " + " | ".join(out)
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    sub = ap.add_subparsers(dest="cmd", required=True)
+    mo = sub.add_parser("mode")
+    for name in ("length", "depth", "d0", "amplitude"):
+        mo.add_argument(name, type=float)
+    mo.add_argument("--periods", type=int, default=3)
+    mo.add_argument("--settle", type=float, default=0.0)
+    st = sub.add_parser("still")
+    st.add_argument("--length", type=float, default=1.0)
+    st.add_argument("--depth", type=float, default=0.3)
+    st.add_argument("--d0", type=float, default=0.02)
+    st.add_argument("--duration", type=float, default=4.0)
+    for p in (mo, st):
+        p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="near_field override")
+    a = ap.parse_args(argv)
+    if a.cmd == "mode":
+        print(run_mode(a.length, a.depth, a.d0, a.amplitude, a.periods, a.settle, a.set), flush=True)
+    else:
+        print(run_still(a.length, a.depth, a.d0, a.duration, a.set), flush=True)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
