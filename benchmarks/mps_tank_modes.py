@@ -23,6 +23,13 @@ realisations):
   The same long wave at a = 1.5 d0: dt_max 0.5 / 2 ms 0.935 / 0.916; mixed_gamma 0 / 0.03 0.917 / 0.931;
   corrected_stabiliser 0.25 / 0.5 / 1.5: 0.935, 0.944 / 0.944, 0.946, 0.942 / 0.921 (s = 1 default: 0.931, 0.932,
   0.942); surface_beta 0.8 0.917; clamp_negative false 0.928; shifting null 0.893; viscosity false 0.927 / 0.916.
+  corrected_eigen_floor 0.25 / 0.75 / 1.0: 0.938 / 0.883 / 0.861 (w/omega_lin 1.017 / 1.020 / 1.065), gradient
+  standard 0.828 (1.069): the less the corrective matrix may amplify at the cut neighbourhoods of the surface, the
+  more the wave is damped and the faster it runs -- the surface gradient is where both errors live, but below the
+  default floor 0.5 nothing more is gained.  A script-level PPE variant that counts the empty part of a near-surface
+  particle's Laplacian neighbourhood as p = 0 on the diagonal (a ghost Dirichlet beyond the top row, instead of the
+  zero flux that the missing neighbours imply): 0.938, w/omega_lin 1.021 (and 0.972, 1.023 at kh 0.94 against
+  0.965, 1.023), still water as before -- not the cause either; not kept.
   At d0 0.01 m (h/d0 30): a = 1.5 / 3 d0 0.950 / 0.945, w/omega_lin 1.012 / 1.013 (1.014-1.027 at h/d0 15):
   the linear loss falls slowly with d0 (6.5 -> 5 % per period) and no option tried removes it.
   Frequency at h/d0 15 (d0 0.02 m, a 0.01 m, one run each): w/omega_lin 1.017 / 1.025 / 1.029 / 1.035 / 1.059 /
