@@ -1,6 +1,7 @@
 """The ``flume-nest`` command.
 
-    flume-nest validate SCENE                       check a scene, print what it holds
+    flume-nest validate SCENE                       check a scene, print what it holds (and box faces
+                                                    off the particle lattice: where they act)
     flume-nest run SCENE --out DIR [--quiet] [--force]
     flume-nest report DIR [...]                     plots and the overtopping table (coupling/report.py)
     flume-nest sweep SCENE --out DIR --vary KEY=V1,V2 [--workers N]   (coupling/sweep.py)
@@ -57,6 +58,12 @@ def cmd_validate(args: argparse.Namespace) -> int:
                           if getattr(getattr(scene, k), "duration_s", None) is not None else k
                           for k in _parts(scene))
     print(f"{args.scene}: ok ({scene.name}: {durations})")
+    from mps.geometry import lattice_notes
+    from mps.options import NearField
+
+    if isinstance(getattr(scene, "near_field", None), NearField):
+        for note in lattice_notes(scene.near_field):
+            print(f"note: {note}")
     return 0
 
 

@@ -84,6 +84,39 @@ def wall_layers(re_density: float, re_laplacian: float) -> int:
     return int(np.ceil(max(re_laplacian, 2.0 * re_density) - 1e-9))
 
 
+def lattice_notes(opt: NearField) -> list[str]:
+    """One line per box edge of a fluid region, wall, paddle or inflow duct that is not on the particle lattice
+    (a multiple of d0) and lies inside the domain (outer faces of solids are not listed): the particles fill
+    the lattice points inside a box (module docstring), so such an edge acts where the last lattice cell
+    inside the box ends, up to d0 from the written value (a wall from x = 3.22 m at d0 = 0.015 m: 3.225 m).
+    Polygon edges are staircased on the lattice anyway and are not listed.
+    ``flume-nest validate`` prints these."""
+    d0 = opt.particle_spacing_m
+    eps = 1e-6
+    named = [(f"fluid_regions[{k}]", r) for k, r in enumerate(opt.fluid_regions)]
+    named += [(f"walls[{k}]", r) for k, r in enumerate(opt.walls)]
+    if opt.wavemaker is not None:
+        named.append(("wavemaker.region", opt.wavemaker.region))
+    named += [(f"inflows[{k}].region", f.region) for k, f in enumerate(opt.inflows)]
+    dom = opt.domain
+    span = {"x": (dom.x_min_m, dom.x_max_m), "z": (dom.z_min_m, dom.z_max_m)}
+    notes = []
+    for name, r in named:
+        if r.box_m is None:
+            continue
+        for key, e, low in zip(("x_min", "x_max", "z_min", "z_max"), r.box_m, (True, False, True, False)):
+            lo, hi = span[key[0]]
+            if abs(e / d0 - round(e / d0)) < eps or not lo - eps * d0 <= e <= hi + eps * d0:
+                continue  # on the lattice, or an outer face of a solid (outside the domain: no water there)
+            if low:  # first lattice centre inside (boundary points count as inside), its cell's low face
+                face = np.ceil(e / d0 - 0.5 - eps) * d0
+            else:
+                face = (np.floor(e / d0 - 0.5 + eps) + 1.0) * d0
+            notes.append(f"near_field.{name} box_m {key} = {e:g} m is not on the {d0:g} m particle lattice: "
+                         f"that face acts at {face:.6g} m")
+    return notes
+
+
 def build_particles(opt: NearField) -> Particles:
     d0 = opt.particle_spacing_m
     nl = wall_layers(opt.numerics.re_density, opt.numerics.re_laplacian)

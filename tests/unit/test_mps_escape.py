@@ -37,7 +37,7 @@ def _tank(x_max: float, d0: float) -> MPSModel:
     return MPSModel(NearField.model_validate({
         "duration_s": 0.01, "particle_spacing_m": d0,
         "domain": {"x_min_m": 0.0, "x_max_m": x_max, "z_min_m": 0.0, "z_max_m": 0.3},
-        "fluid_regions": [{"box_m": [0.0, x_max, 0.0, 0.1]}],
+        "fluid_regions": [{"box_m": [0.0, x_max, 0.0, 0.105]}],  # 7 rows of 0.015 m
         "walls": [{"box_m": [-0.1, 0.0, -0.1, 0.3]}, {"box_m": [x_max, x_max + 0.1, -0.1, 0.3]},
                   {"box_m": [-0.1, x_max + 0.1, -0.1, 0.0]}],
     }))
@@ -61,3 +61,16 @@ def test_a_particle_against_an_off_lattice_wall_is_not_an_escape():
     P.x[i] = wall_row + 0.01 * m.d0  # past the wall particles' centres: escaped
     with pytest.raises(Diverged, match="escaped the domain"):
         m._check(1e-3)
+
+
+def test_lattice_notes_name_the_off_lattice_faces():
+    """``flume-nest validate`` lists box faces off the lattice with where they act; faces on it, and outer faces of
+    solids outside the domain, are not listed."""
+    from mps.geometry import lattice_notes
+
+    m = _tank(0.328, 0.015)
+    notes = lattice_notes(m.opt)
+    assert len(notes) == 2, notes  # the fluid's x_max and the right wall's x_min; wall outer faces 0.428 etc. skipped
+    assert any("walls[1] box_m x_min = 0.328 m" in n and "acts at 0.33 m" in n for n in notes)
+    assert any("fluid_regions[0] box_m x_max = 0.328 m" in n and "acts at 0.33 m" in n for n in notes)
+    assert lattice_notes(_tank(0.33, 0.015).opt) == []
