@@ -58,13 +58,18 @@ def cmd_validate(args: argparse.Namespace) -> int:
                           if getattr(getattr(scene, k), "duration_s", None) is not None else k
                           for k in _parts(scene))
     print(f"{args.scene}: ok ({scene.name}: {durations})")
+    for note in _lattice_notes(scene):
+        print(f"note: {note}")
+    return 0
+
+
+def _lattice_notes(scene) -> list[str]:
+    """The near field's box faces off the particle lattice (mps.geometry.lattice_notes), for validate and run."""
     from mps.geometry import lattice_notes
     from mps.options import NearField
 
-    if isinstance(getattr(scene, "near_field", None), NearField):
-        for note in lattice_notes(scene.near_field):
-            print(f"note: {note}")
-    return 0
+    nf = getattr(scene, "near_field", None)
+    return lattice_notes(nf) if isinstance(nf, NearField) else []
 
 
 def _check_out_dir(out: Path, force: bool) -> str | None:
@@ -186,6 +191,9 @@ def cmd_run(args: argparse.Namespace) -> int:
     target = _OutDir(out)
     target.open()
     progress = not args.quiet
+    if progress:
+        for note in _lattice_notes(scene):
+            print(f"note: {note}")
     try:
         write_text(out / RESOLVED_NAME, resolved_yaml(scene_json, source=Path(args.scene).resolve()))
         if model is not None:
