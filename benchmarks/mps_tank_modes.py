@@ -39,9 +39,10 @@ realisations):
   0.057-0.069 / 0.014-0.018 / 0.009-0.014 m/s (0.13-0.16 sqrt(g d0) at the surface); shifting null 0.099-0.121 /
   0.038-0.051; surface_beta 0.8 0.036-0.043; clamp_negative false 0.040-0.044; corrected_stabiliser 0 0.31-0.36;
   2: 0.074-0.081; gradient standard 0.092-0.111; viscosity false, dt_max 0.5 ms, tolerance 1e-9, mixed_gamma 0 /
-  0.03, eigen floor 0.25 / 1, shifting coefficient 1 / 4, r_e 2.6 all within 0.040-0.125.  The surface rows of still water keep a jitter of
-  ~0.1 sqrt(g d0): a wave whose orbital speed is not well above it (H of a spacing or two) loses a fixed amount per
-  period to it, which is why the Biesel runs at H = 1-2 d0 scatter by +-10 % (tests/validation/test_mps_piston_biesel.py).
+  0.03, eigen floor 0.25 / 1, shifting coefficient 1 / 4, r_e 2.6 all within 0.040-0.125; repulsion s 0.5
+  0.056-0.074.  The surface rows of still water keep a jitter of ~0.15 sqrt(g d0): a wave whose orbital speed is
+  not well above it (H of a spacing or two) loses a fixed amount per period to it, which is why the Biesel runs at
+  H = 1-2 d0 scatter by +-10 % (tests/validation/test_mps_piston_biesel.py).
 """
 
 from __future__ import annotations
