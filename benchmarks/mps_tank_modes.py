@@ -30,6 +30,15 @@ realisations):
   particle's Laplacian neighbourhood as p = 0 on the diagonal (a ghost Dirichlet beyond the top row, instead of the
   zero flux that the missing neighbours imply): 0.938, w/omega_lin 1.021 (and 0.972, 1.023 at kh 0.94 against
   0.965, 1.023), still water as before -- not the cause either; not kept.
+  The small-amplitude loss and the clamp of negative pressures (a = d0/2, dt_max 0.97 / 0.98 / 0.99 / 1.0 / 1.01 /
+  1.02 / 1.03 ms, i.e. realisations): defaults 0.800 / 0.773 / 0.774 / 0.804 / 0.800 / 0.848 / 0.773 (mean 0.796,
+  sd 0.027); ``--set pressure.clamp_negative=false`` 0.905 / 0.839 / 0.866 / 0.829 / - / 0.880 / 0.876 (mean 0.866,
+  sd 0.028) -- 0.07 less loss per period, ~4.5 standard errors: the clamp, a rectifier on the small pressures of
+  the surface rows, feeds the amplitude-independent loss (at a = 1.5 d0 it changes nothing: 0.928).  First
+  probes with the clamp off (one run each): standing wave of benchmarks/mps_standing_wave_study.py R 0.993 over 3
+  periods (0.981), T/T_lin 0.979; ``--biesel 2 15`` 0.949 (0.928); ``--dam-break`` through, front 0.183 / 0.161
+  (0.168 / 0.157); ``--dam-break-wall`` through, max 6.28 m/s, P1 mean 0.342 (0.364).  Not adopted yet: a default
+  change needs the whole robustness and validation battery (harbour, Goda, inflow, Courant sweep) re-run.
   At d0 0.01 m (h/d0 30): a = 1.5 / 3 d0 0.950 / 0.945, w/omega_lin 1.012 / 1.013 (1.014-1.027 at h/d0 15):
   the linear loss falls slowly with d0 (6.5 -> 5 % per period) and no option tried removes it.
   Frequency at h/d0 15 (d0 0.02 m, a 0.01 m, one run each): w/omega_lin 1.017 / 1.025 / 1.029 / 1.035 / 1.059 /
