@@ -37,7 +37,10 @@ realisations):
   the surface rows, feeds the amplitude-independent loss (at a = 1.5 d0 it changes nothing: 0.928).  First
   probes with the clamp off (one run each): standing wave of benchmarks/mps_standing_wave_study.py R 0.993 over 3
   periods (0.981), T/T_lin 0.979; ``--biesel 2 15`` 0.949 (0.928); ``--dam-break`` through, front 0.183 / 0.161
-  (0.168 / 0.157); ``--dam-break-wall`` through, max 6.28 m/s, P1 mean 0.342 (0.364).  Not adopted yet: a default
+  (0.168 / 0.157); ``--dam-break-wall`` through, max 6.28 m/s, P1 mean 0.342 (0.364); cases/harbour.yaml
+  (``flume-nest sweep cases/harbour.yaml --out D --vary near_field.pressure.clamp_negative=false`` + ``flume-nest
+  report D/m000 --freeboard 1.5``) through, q_crest 9.4e-2 m3/s/m (95 % 4.7e-2 ... 1.5e-1; 0.47 of EurOtop, 0.77
+  of Goda; defaults 8.75e-2).  Not adopted yet: a default
   change needs the whole robustness and validation battery (harbour, Goda, inflow, Courant sweep) re-run.
   At d0 0.01 m (h/d0 30): a = 1.5 / 3 d0 0.950 / 0.945, w/omega_lin 1.012 / 1.013 (1.014-1.027 at h/d0 15):
   the linear loss falls slowly with d0 (6.5 -> 5 % per period) and no option tried removes it.
