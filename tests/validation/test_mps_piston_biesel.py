@@ -106,8 +106,11 @@ TARGET = 0.05
 # same 0.89 as at h/d0 10 and 15: at kh 0.5 the deficit does not shrink with d0 between H = 1 and 2 d0.  The
 # paddle makes ~0.98 of Biesel (0.5 L extrapolated back with the decay) and the wave loses ~8 % per wavelength,
 # the linear long-wave damping of the near field (a standing wave at kh 0.47 loses 6.5 % per period at h/d0 15,
-# 5 % at 30: benchmarks/mps_standing_wave_study.py, "Long waves")
-MEASURED: dict[tuple[float, int], float] = {(0.5, 10): 0.886, (0.5, 15): 0.887, (0.5, 20): 0.891, (1.0, 10): 0.830, (1.0, 15): 0.984, (1.0, 20): 0.883,
+# 5 % at 30: benchmarks/mps_tank_modes.py).  At h/d0 = 30 (H = 3 d0; same evening, --biesel 0.5 30, one thread,
+# 35 377 particles, 12 745 steps, 1 932 s): 0.968 (-3.2 %), H(1.5 L)/H(0.5 L) 0.939, 0.99 of Biesel at 0.5 L --
+# INSIDE 5 %: kh 0.5 needs h/d0 ~30, i.e. a wave height of ~3 spacings
+MEASURED: dict[tuple[float, int], float] = {(0.5, 10): 0.886, (0.5, 15): 0.887, (0.5, 20): 0.891, (0.5, 30): 0.968,
+                                             (1.0, 10): 0.830, (1.0, 15): 0.984, (1.0, 20): 0.883,
                                              (2.0, 15): 0.928}
 GUARD_MARGIN = 0.10
 
@@ -175,9 +178,9 @@ def _xfail_if_missed(kh, R):
     return []
 
 
-# CI: the cheapest case (short waves, small flume).  Long: kh = 0.5 at h/d0 = 10, 15 and 20, kh = 1 at 10, 15 and 20.
+# CI: the cheapest case (short waves, small flume).  Long: kh = 0.5 at h/d0 = 10, 15, 20 and 30, kh = 1 at 10, 15 and 20.
 CI_CASES = [(2.0, 15)]
-LONG_CASES = [(0.5, 10), (0.5, 15), (0.5, 20), (1.0, 10), (1.0, 15), (1.0, 20)]
+LONG_CASES = [(0.5, 10), (0.5, 15), (0.5, 20), (0.5, 30), (1.0, 10), (1.0, 15), (1.0, 20)]  # (0.5, 30): ~32 min
 
 
 def _params(cases, long: bool):
