@@ -79,6 +79,7 @@ from coupling.sweep import set_dotted  # noqa: E402
 from mps.kernels.kinds import FLUID  # noqa: E402
 from mps.model import MPSModel  # noqa: E402
 from mps.options import NearField  # noqa: E402
+from tests.validation.test_mps_standing_wave import mode_amplitude  # noqa: E402
 
 G = 9.81
 
@@ -112,11 +113,8 @@ def run_mode(length, depth, d0, a, periods, settle, sets) -> str:
     t, amp = [], []
     while m.t < m.t_end:
         m.step()
-        P = m.particles
-        f = P.kind == FLUID
-        phi = np.sin(k * P.x[f]) * np.cosh(k * P.z[f])
         t.append(m.t - settle)
-        amp.append(float(np.sum(P.vx[f] * phi) / np.sum(phi * phi)))
+        amp.append(mode_amplitude(m.particles, k))
     t, amp = np.array(t), np.array(amp)
 
     def model(t, w, sig, cc, dd, e):

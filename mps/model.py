@@ -32,7 +32,7 @@ import xarray as xr
 
 from . import probes as _probes
 from .errors import Diverged
-from .geometry import INFLOW_CODE, build_particles
+from .geometry import INFLOW_CODE, build_particles, escape_bounds
 from .kernels import explicit as kx
 from .kernels import gradient as kg
 from .kernels.gradient_corrected import gradient_corrected
@@ -116,30 +116,6 @@ class MixedSource:
 
 _GRADIENTS = {"standard": kg.gradient_standard, "antisymmetric": kg.gradient_antisymmetric,
               "corrected": gradient_corrected}
-
-
-def escape_bounds(domain, d0: float) -> tuple[float, float, float, float]:
-    """(x_lo, x_hi, z_lo, z_hi): a fluid particle whose centre is beyond these has escaped the domain.
-
-    The particles sit on the global lattice ((i + 1/2) d0, (k + 1/2) d0) (mps/geometry.py), so a wall whose face
-    is a domain edge has its first row of centres on the first lattice line *outside* the edge: d0/2 beyond it
-    when the edge is on a cell face k d0, up to 3 d0/2 beyond it otherwise (x_max = 3.22 m with d0 = 0.015 m:
-    the wall row stands at 3.2325 m, the water can rest against it at 3.2175 m).  The bound is that row's line,
-    so a particle pressed against a wall is never taken for an escape, whatever the edge's offset from the
-    lattice (a bound fixed at d0/2 beyond the edge stopped the Buchner tank at d0 = H/40 with a particle still
-    in front of the wall's first row)."""
-    eps = 1e-9 * d0
-
-    def above(edge):  # the first lattice centre line beyond the edge, and at least d0/2 beyond it
-        c = (np.floor((edge + eps) / d0 - 0.5) + 1.5) * d0
-        return max(c, edge + 0.5 * d0)
-
-    def below(edge):  # the same on the low side
-        c = (np.ceil((edge - eps) / d0 - 0.5) - 0.5) * d0
-        return min(c, edge - 0.5 * d0)
-
-    return (float(below(domain.x_min_m)), float(above(domain.x_max_m)),
-            float(below(domain.z_min_m)), float(above(domain.z_max_m)))
 
 
 class MPSModel:

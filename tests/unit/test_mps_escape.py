@@ -1,4 +1,4 @@
-"""The escape check of the near field (mps/model.py ``escape_bounds``): a fluid particle has escaped when its
+"""The escape check of the near field (mps/geometry.py ``escape_bounds``, used by mps/model.py): a fluid particle has escaped when its
 centre passes the first lattice row of centres outside a domain edge, i.e. the first wall row when the edge is
 a wall face -- also when the edge is not on the lattice (the wall row then stands up to 3 d0/2 beyond it)."""
 
@@ -10,8 +10,9 @@ import numpy as np
 import pytest
 
 from mps.errors import Diverged
+from mps.geometry import escape_bounds
 from mps.kernels.kinds import FLUID, WALL
-from mps.model import MPSModel, escape_bounds
+from mps.model import MPSModel
 from mps.options import NearField
 
 

@@ -66,17 +66,22 @@ def scene() -> NearField:
     })
 
 
+def mode_amplitude(P, k: float = K) -> float:
+    """The first mode's velocity amplitude A = sum u_i phi_i / sum phi_i^2 over the fluid particles of P,
+    phi = sin(kx) cosh(kz) (also benchmarks/mps_tank_modes.py, for tanks of other lengths)."""
+    f = P.kind == FLUID
+    phi = np.sin(k * P.x[f]) * np.cosh(k * P.z[f])
+    return float(np.sum(P.vx[f] * phi) / np.sum(phi * phi))
+
+
 @pytest.fixture(scope="module")
 def mode():
     m = MPSModel(scene())
     t, amp = [], []
     while m.t < m.t_end:
         m.step()
-        P = m.particles
-        f = P.kind == FLUID
-        phi = np.sin(K * P.x[f]) * np.cosh(K * P.z[f])
         t.append(m.t)
-        amp.append(float(np.sum(P.vx[f] * phi) / np.sum(phi * phi)))
+        amp.append(mode_amplitude(m.particles))
     t, amp = np.array(t), np.array(amp)
     # |A| peaks once per half period; windows centred on the linear peak times (T/4 + n T/2)
     peaks, t_peaks = [], []
