@@ -524,7 +524,7 @@ def run_nest_ci(sets: list[str], gradient: str | None = None) -> str:
 
     import mps.model as mm
     from coupling.scene import Scene
-    from tests.validation.test_coupling_nest_mps import CI, run_and_measure
+    from tests.validation._nest_flume import CI, run_and_measure
 
     class Overridden(type(CI)):
         def scene(self, kind):

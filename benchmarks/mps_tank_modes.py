@@ -43,9 +43,9 @@ realisations):
   of Goda; defaults 8.75e-2); ``--dam-break --set numerics.courant=`` 0.19 / 0.195 / 0.20 / 0.205 / 0.21 all
   through, front 0.183 / 0.186 / 0.183 / 0.189 / 0.179 (defaults 0.162-0.172); cases/goda_vertical_wall.yaml (sweep
   as above, ``report --freeboard 0.025 --skip 4.8``) through, q_crest 7.0e-3 m3/s/m, 1.33 of EurOtop, 1.76 of Goda
-  (7.25e-3, 1.37, 1.82).  Not adopted yet: a default
-  change still needs the inflow / weir / low-crest cases, the CI nest, the regression answers and every MEASURED
-  level re-run.
+  (7.25e-3, 1.37, 1.82).  Adopted as the default on 2026-12-19 after the CI nest (five realisations per
+  setting: no difference beyond the scatter), the weir, inflow, low-crest and absorption tests (README "Why no
+  clamp"); every "defaults" in this docstring before that line had the clamp on.
   At d0 0.01 m (h/d0 30): a = 1.5 / 3 d0 0.950 / 0.945, w/omega_lin 1.012 / 1.013 (1.014-1.027 at h/d0 15):
   the linear loss falls slowly with d0 (6.5 -> 5 % per period) and no option tried removes it.
   Frequency at h/d0 15 (d0 0.02 m, a 0.01 m, one run each): w/omega_lin 1.017 / 1.025 / 1.029 / 1.035 / 1.059 /

@@ -1,6 +1,6 @@
 """Where does the CI nest's wave height go between 1 L and 2 L?  (issue 4 target; study, 2026-12-16)
 
-Runs the CI nest of tests/validation/test_coupling_nest_mps.py (its ``Flume``/``CI`` scene, its window rule
+Runs the CI nest of tests/validation/test_coupling_nest_mps.py (tests/validation/_nest_flume.py: its ``Flume``/``CI`` scene, its window rule
 ``Flume.window(x)`` and its ``height()``), with gauges every L/8 from L/4 to 5 L/2 in both the far field and
 the MPS near field, and records the whole fluid state (x, z, u, w, p, n) every probe interval (0.01 s) through
 a hook on the model's own ``_sample`` (the model is not changed).  From that state it rebuilds, on a grid
@@ -188,7 +188,7 @@ sys.path.insert(0, str(ROOT))  # the packages of this tree (also when the script
 sys.path.insert(0, str(ROOT / "tests" / "validation"))
 sys.path.insert(0, str(ROOT / "benchmarks"))
 
-from test_coupling_nest_mps import CI, Flume, height  # noqa: E402
+from _nest_flume import CI, Flume, height  # noqa: E402
 
 from coupling.formulas import spectral_parameters, wavenumber  # noqa: E402
 from mps_standing_wave_study import Instrumented, apply_overrides  # noqa: E402  (the energy hooks, --set)

@@ -120,8 +120,9 @@ class Pressure(_Strict):
                                       "lattice's 1/D: the correction amplifies eq 13 at most 1/f times")
     weak_compressibility: WeakCompressibility | None = None
     clamp_negative: bool = Field(
-        True, description="set negative pressures to zero after the solve (Koshizuka & Oka; prevents tensile "
-                          "clustering at free surfaces and contact lines)")
+        False, description="set negative pressures to zero after the solve (Koshizuka & Oka).  Off by default "
+                           "since 2026-12-19: the clamp rectifies the small pressure noise near the surface and "
+                           "damps waves of an amplitude below ~d0 (README 'Why no clamp')")
     surface_beta: float = Field(0.97, gt=0, lt=1, description="free surface where n* < beta n0 (seed eq 19)")
     solver: Literal["auto", "cg_amg", "cg_jacobi"] = Field(
         "auto", description="PPE linear solver: CG preconditioned by a reused pyamg hierarchy (cg_amg), by "

@@ -4,8 +4,9 @@ the MPS numerics, and say why in the commit).  usage: python tests/regression/re
 Each case is a tiny scene (a few hundred particles, ~100 steps) built from a case file with a coarse spacing and a
 short duration; its answer is the probe time series plus the final particle state (sorted by permanent id).  The
 variants cover every selectable part of the step: the defaults (mixed source, corrected gradient, particle shifting,
-collision, wall guard, viscosity, the pressure stage at r_k: theta = 0), the alternatives (standard source, standard
-gradient, weak compressibility, no clamp, no shifting, no collision, the pressure stage at r*: theta = 1) and the antisymmetric gradient (the default before 2026-12-12).
+collision, wall guard, viscosity, the pressure stage at r_k: theta = 0, no clamp of negative pressures), the
+alternatives (standard source, standard gradient, weak compressibility, the clamp (the default until 2026-12-19), no
+shifting, no collision, the pressure stage at r*: theta = 1) and the antisymmetric gradient (the default before 2026-12-12).
 """
 
 from pathlib import Path
@@ -53,11 +54,11 @@ def dam_break_defaults():
 
 
 def dam_break_alternatives():
-    """The same with the alternative source, gradient and weak compressibility, no clamp, no shifting, no
-    collision, and the seed's pressure stage at the predicted positions (theta = 1, which the standard source
+    """The same with the alternative source, gradient and weak compressibility, the clamp of negative
+    pressures, no shifting, no collision, and the seed's pressure stage at the predicted positions (theta = 1, which the standard source
     needs)."""
     return _run(_near("dam_break.yaml", particle_spacing_m=0.0146, duration_s=0.1, probe_interval_s=0.01,
-                      pressure={"source": "standard", "gradient": "standard", "clamp_negative": False,
+                      pressure={"source": "standard", "gradient": "standard", "clamp_negative": True,
                                 "weak_compressibility": {"sound_speed_m_s": 15.0}},
                       collision=None, shifting=None, numerics={"pressure_stage_theta": 1.0}))
 

@@ -1,28 +1,26 @@
 """The nest judged by its one number (DESIGN.md "Coupler", issue 4): "the wave height at an MPS gauge two
 wavelengths from the wall equals the far field's at the same x within 10 % (also for the piston, and say which
-is closer and why)".
+is closer and why)".  This module: the flexible wall; tests/validation/test_coupling_nest_mps_piston.py: the
+piston; the flume, its window and height rules and the realisations: tests/validation/_nest_flume.py.
 
-Far field: Boussinesq (Nwogu), flat bed of depth h, regular waves from the internal source at x = 3 m, the
-coupling section 5 m down-wave, an absorbing right sponge behind the section and the far-field gauges (the
-section sees incident waves only), cells of L / 50.  Near field: MPS, flat flume of the same depth, the paddle
-at x = 0 driven by the stroke built from the section (coupling.pipeline.run_nest: the real far field, coupler
-and near field, no absorption), a vertical end wall at x = flume length.  Gauges at 1 L and 2 L from the
-paddle (MPS) and from the section (far field).
+Measured 2026-12-19 (the clamp of negative pressures off, the default since; ``python -m pytest -n 0 -s
+tests/validation/test_coupling_nest_mps*.py``), H_mps / H_far, mean of three realisations (single runs):
+  CI   flexible 1 L 0.931 (0.949, 0.943, 0.900), 2 L 0.978 (0.981, 0.981, 0.972)
+  CI   piston   1 L 0.899 (0.927, 0.885, 0.886), 2 L 0.884 (0.929, 0.855, 0.870)
+  FULL flexible 1 L 0.947 (0.959, 0.912, 0.970), 2 L 0.984 (0.959, 0.990, 1.004)   (-m long, 5 243 steps, ~3.5 min
+  FULL piston   1 L 0.903 (0.891, 0.898, 0.920), 2 L 0.922 (0.925, 0.910, 0.931)    per run on one thread)
+Five realisations per setting (dt_max 1.9-2.1 ms, clamp off / on): flexible 0.921 / 0.918 at 1 L (sd 0.023 /
+0.044), 0.959 / 0.939 at 2 L (sd 0.032 / 0.041); piston 0.894 / 0.888 (sd 0.019 / 0.042), 0.901 / 0.898 (sd
+0.037 / 0.014): the clamp makes no difference here beyond the scatter (README "Why no clamp").
 
-Window (near-field time, whole periods): from the arrival of the fully ramped wave at the gauge
-(ramp + x / c_g + one period) until the end wall's reflection comes back to it ((2 l - x) / c_g minus half a
-period); the far-field gauge is read over the same window shifted by the nest's t_start_s.
-Height = spectral Hm0 in 0.7 ... 1.3 f over the window / sqrt(2) (regular wave).
+Which is closer: the flexible wall, at both gauges in the mean and in every single realisation at 2 L but one
+(dt_max 2.1 ms: 0.904 against the piston's 0.940).  Why: the flux-matched piston feeds only the depth mean of the
+far field's velocity and makes (H/S)_Biesel / kh = 0.943 of its height (evanescent modes take the rest of the
+flux); the flexible wall feeds the Nwogu profile.  The flexible wall meets the 10 % target at CI and FULL size; the
+piston sits on its edge (Biesel's 0.943 times the MPS's own few per cent): missed at CI size by 1.6 %, met at FULL
+size (h/d0 = 20).
 
-Expectations: the flux-matched piston falls short by the Biesel factor (H/S)_Biesel / kh = 0.943 at
-kh = 1.39 (coupling.formulas.piston_flux_matching_ratio: evanescent modes near the paddle take the rest of
-its flux); the flexible wall moves with the Nwogu profile (within ~1 % of Airy's here) and should make the
-far-field height, less what the MPS loses at its resolution.
-
-Sizes: ``CI`` (default suite): h = 0.15 m, T = 0.7 s (kh = 1.39, L = 0.676 m), H = 28 mm at the section,
-d0 = 0.01 m (h/d0 = 15, L/d0 = 68, H/d0 = 2.8), dt_max 2e-3 s, a 3.2 m flume, 3 242 MPS steps per kind;
-``FULL`` (``-m long``): the same waves at d0 = 0.0075 m (h/d0 = 20, L/d0 = 90) -- a resolution step, the CI
-case already being the issue's statement (2 L).
+History (single realisations before 2026-12-19):
 
 Which is closer (2026-12-18 evening, the pressure stage at r_k, numerics.pressure_stage_theta = 0, the default
 since; README "Why the pressure stage at r_k"): the flexible wall at both gauges, 0.979 / 0.925 against the
@@ -102,238 +100,43 @@ next to the paddle (not measured there), a difference that shrinks into the spre
 
 from __future__ import annotations
 
-import math
-from dataclasses import dataclass
-
-import numpy as np
 import pytest
-import xarray as xr
 
 pytest.importorskip("boussinesq.model")
 pytest.importorskip("mps.model")
 
-from coupling.formulas import piston_flux_matching_ratio, spectral_parameters, wavenumber  # noqa: E402
-from coupling.pipeline import run_nest  # noqa: E402
-from coupling.scene import Scene  # noqa: E402
+from _nest_flume import CI, FULL, guard, realisations  # noqa: E402
 
-G = 9.81
+KIND = "flexible"
 
-
-@dataclass(frozen=True)
-class Flume:
-    """One nest configuration (all lengths [m], times [s])."""
-
-    name: str
-    h: float  # still-water depth
-    T: float  # wave period
-    Hw: float  # target wave height of the far-field source
-    d0: float  # MPS particle spacing
-    flume: float  # MPS flume length (paddle at 0, end wall at `flume`)
-    dt_max: float  # MPS dt_max_s
-    ramp_periods: float = 2.0  # nest ramp [T]
-    n_periods: int = 4  # length of the measuring window [T] (shortened if the reflection comes first)
-    xs: float = 8.0  # far-field coupling section (5 m from the source at x = 3 m)
-
-    @property
-    def k(self) -> float:
-        return float(wavenumber(2 * np.pi / self.T, self.h))
-
-    @property
-    def L(self) -> float:
-        return 2 * np.pi / self.k
-
-    @property
-    def kh(self) -> float:
-        return self.k * self.h
-
-    @property
-    def cg(self) -> float:
-        kh2 = 2 * self.kh
-        return 0.5 * (1 + kh2 / math.sinh(kh2)) * self.L / self.T
-
-    @property
-    def far_dx(self) -> float:
-        """Far-field cell size: L / 50 (at L / 22 the far field's own numerical damping took half the
-        height over the 9 m from the source to the section, measured)."""
-        return min(0.03, self.L / 50)
-
-    @property
-    def gauges(self) -> dict[str, float]:
-        return {"g1L": round(self.L, 3), "g2L": round(2 * self.L, 3)}
-
-    def window(self, x: float) -> tuple[float, float]:
-        """Whole-period window [s, near-field time] at distance x from the paddle (see the module doc)."""
-        t0 = self.ramp_periods * self.T + x / self.cg + self.T
-        t_refl = (2 * self.flume - x) / self.cg - 0.5 * self.T
-        n = min(self.n_periods, int(math.floor((t_refl - t0) / self.T + 1e-9)))
-        return t0, t0 + n * self.T
-
-    @property
-    def duration(self) -> float:
-        return max(self.window(x)[1] for x in self.gauges.values()) + 0.2
-
-    @property
-    def t_start(self) -> float:
-        """Far-field time of near-field t = 0: the ramped source wave has passed the section."""
-        return math.ceil((self.xs - 3.0) / self.cg + 4 * self.T)
-
-    def scene(self, kind: str) -> Scene:
-        h, d0 = self.h, self.d0
-        top = round(h + 0.2, 6)
-        far = dict(duration_s=self.t_start + self.duration + 2.0, x_min_m=0.0, x_max_m=self.xs + 2 * self.L + 4.0,
-                   dx_m=self.far_dx, bathymetry=[[0.0, h], [self.xs + 2 * self.L + 4.0, h]],
-                   wavemaker=dict(type="regular", x_m=3.0, period_s=self.T, height_m=self.Hw, ramp_s=3 * self.T),
-                   sponges=dict(left=dict(width_m=2.0), right=dict(width_m=3.0)),
-                   sections=[dict(name="wall", x_m=self.xs)],
-                   gauges=[dict(name=n, x_m=self.xs + x) for n, x in self.gauges.items()])
-        near = dict(duration_s=self.duration, particle_spacing_m=d0,
-                    domain=dict(x_min_m=-0.4, x_max_m=self.flume + 0.2, z_min_m=-0.1, z_max_m=top + 0.2),
-                    fluid_regions=[dict(box_m=[0.0, self.flume, 0.0, h])],
-                    walls=[dict(box_m=[-0.4, self.flume + 0.2, -0.1, 0.0]),
-                           dict(box_m=[self.flume, self.flume + 0.2, 0.0, top])],
-                    wavemaker=dict(region=dict(box_m=[-0.1, 0.0, 0.0, top]), still_water_level_m=h,
-                                   max_back_m=0.3, max_forward_m=0.3),
-                    numerics=dict(dt_max_s=self.dt_max),
-                    probe_interval_s=0.01,
-                    probes=[dict(kind="gauge", name=n, x_m=x, still_water_level_m=h) for n, x in self.gauges.items()])
-        nest = dict(section="wall", wavemaker=kind, t_start_s=self.t_start, ramp_s=self.ramp_periods * self.T)
-        return Scene.model_validate(dict(name=f"nest_{self.name}_{kind}", far_field=far, near_field=near, nest=nest))
-
-
-def height(t, eta, t0, t1, T):
-    """Regular-wave height over [t0, t1): spectral Hm0 in 0.7 ... 1.3 / T, divided by sqrt(2)."""
-    m = (t >= t0 - 1e-9) & (t < t1 - 1e-9)
-    dt = float(np.median(np.diff(t[m])))
-    sp = spectral_parameters(eta[m], dt, f_min_hz=0.7 / T, f_max_hz=1.3 / T)
-    return sp.Hm0_m / np.sqrt(2.0)
-
-
-def run_and_measure(fl: Flume, kind: str, out) -> dict:
-    """Run the nest; return per gauge (H_far, H_mps, ratio, window) and the run's step count."""
-    sc = fl.scene(kind)
-    s = run_nest(sc, out, sc.model_dump_json(), progress=False)
-    assert s["diverged"] is None, s["diverged"]
-    res = {"steps": s["steps"], "wall_s": s["wall_s"]}
-    with xr.open_dataset(out / "probes.nc") as nf, xr.open_dataset(out / "far_field" / "probes.nc") as ff:
-        for name, x in fl.gauges.items():
-            w = fl.window(x)
-            H_mps = height(nf.time.values, nf[name].values, *w, fl.T)
-            g = ff.sel(gauge=name)
-            H_far = height(g.time.values - fl.t_start, g.eta.values, *w, fl.T)
-            m = (nf.time.values >= w[0]) & (nf.time.values < w[1])
-            res[name] = dict(x=x, window=w, H_far=H_far, H_mps=H_mps, ratio=H_mps / H_far,
-                             mean_mps=float(nf[name].values[m].mean()))
-    return res
-
-
-def report(fl: Flume, kind: str, r: dict) -> str:
-    bie = float(piston_flux_matching_ratio(fl.kh))
-    parts = [f"{fl.name} {kind:8s} kh={fl.kh:.2f} L={fl.L:.3f} m h/d0={fl.h / fl.d0:.0f} "
-             f"steps={r['steps']} wall={r['wall_s']:.0f} s"]
-    for name in fl.gauges:
-        g = r[name]
-        parts.append(f"{name}(x={g['x']:.2f} m, {g['window'][0]:.1f}-{g['window'][1]:.1f} s): "
-                     f"H_far={g['H_far'] * 1e3:.2f} mm H_mps={g['H_mps'] * 1e3:.2f} mm ratio={g['ratio']:.3f} "
-                     f"(MPS mean level {g['mean_mps'] * 1e3:+.1f} mm)")
-    parts.append(f"Biesel piston expectation {bie:.3f}")
-    line = " | ".join(parts)
-    print(line)
-    return line
-
-
-CI = Flume("ci", h=0.15, T=0.7, Hw=0.03, d0=0.01, flume=3.2, dt_max=2e-3, n_periods=3)
-FULL = Flume("full", h=0.15, T=0.7, Hw=0.03, d0=0.0075, flume=3.2, dt_max=2e-3, n_periods=3)
-
-
-KINDS = ("flexible", "piston")
-
-#: measured ratios H_mps / H_far (1 L, 2 L), see the xfail reasons; the guards sit 0.05 below them
-# flexible: the corrected-gradient default (2026-12-16, 3 933 steps; 0.865, 0.666 with its first form); with the antisymmetric gradient 0.548, 0.395
-# (seeded numba AMG), 0.579, 0.342 (Jacobi), 0.410, 0.298 (before the dt celerity bound).
-# piston CI and FULL (-m long then), corrected gradient 2026-12-16: CI piston 0.850, 0.702; FULL flexible 0.766, 0.708,
-# piston 0.816, 0.699 (antisymmetric: CI piston 0.516, 0.302; FULL lowest of two runs 0.462, 0.312 / 0.476, 0.349)
-# after 748dffa (same day, faster neighbour search / AMG threshold / wall guard: different round-off, so a
-# different chaotic realisation): flexible 0.887, 0.750; piston 0.890, 0.746 -- the +-0.07 scatter of one
-# 3-period window (benchmarks/nest_wave_decay_study.py); the guards hold the lowest of the runs
-# with particle shifting and repulsion s = 1 (the defaults since 2026-12-18): flexible 0.851, 0.822; piston 0.865,
-# 0.807 (decay study: 0.943 per L over 19 gauges, against 0.86-0.87 before); the 1 L guards stay on the lowest
-# of all runs with the corrected gradient, the 2 L guards move up to these runs; after a203c74 (AMG rebuilt by
-# excess iterations: the same tolerance, another realisation, 2026-12-18 evening): flexible 0.872, 0.806; piston
-# 0.808, 0.757 -- the guards hold the lowest runs with shifting
-# with the pressure stage at r_k (numerics.pressure_stage_theta = 0, the default since 2026-12-18 evening; README
-# "Why the pressure stage at r_k"): flexible 0.979, 0.925; piston 0.858, 0.835 (and flexible 0.913, 0.938 in a
-# first run whose paddle stood at t + dt during the pressure stage); after c068a5c (Cholesky coarse inverse: new
-# round-off, another realisation) flexible 0.970, 0.914; piston 0.855, 0.901; the guards hold the lowest of these
-MEASURED_CI = {"flexible": (0.913, 0.914), "piston": (0.855, 0.835)}
-# FULL with shifting (-m long, 2026-12-18): flexible 0.927, 0.869; piston 0.870, 0.828 (5 243 steps)
-# FULL with the pressure stage at r_k (theta = 0, 2026-12-18 evening): flexible 0.926, 0.960; piston 0.882, 0.906 --
-# both inside the 10 % target at 2 L; after c068a5c (another realisation): flexible 0.945, 0.974; piston 0.884, 0.949
-# (the guards keep the first, lower run)
-MEASURED_FULL = {"flexible": (0.926, 0.960), "piston": (0.882, 0.906)}
-GUARD_MARGIN = 0.05
-
-
-def _runs(fl: Flume, tmp_path_factory, kinds=KINDS) -> dict:
-    out = {}
-    for kind in kinds:
-        r = run_and_measure(fl, kind, tmp_path_factory.mktemp(f"{fl.name}_{kind}"))
-        report(fl, kind, r)
-        out[kind] = r
-    if len(out) < 2:
-        return out
-    closer = min(KINDS, key=lambda k: abs(out[k]["g2L"]["ratio"] - 1.0))
-    print(f"{fl.name}: closer to the far field at 2 L: {closer} "
-          f"(flexible {out['flexible']['g2L']['ratio']:.3f}, piston {out['piston']['g2L']['ratio']:.3f}, "
-          f"Biesel piston expectation {float(piston_flux_matching_ratio(fl.kh)):.3f})")
-    return out
-
-
-#: the default suite runs both kinds at CI size (~2 min each; the suite was 8.3 min without the piston on the
-#: idle box, 2026-12-16), so CI says which is closer; from 55ee30d until then the piston ran with ``-m long``
-@pytest.fixture(scope="module")
-def ci_runs(tmp_path_factory):
-    return _runs(CI, tmp_path_factory)
+#: measured mean ratios H_mps / H_far (1 L, 2 L) over the three realisations (module doc); _nest_flume.guard sits 0.05 below
+MEASURED_CI = (0.931, 0.978)
+MEASURED_FULL = (0.947, 0.984)
 
 
 @pytest.fixture(scope="module")
-def full_runs(tmp_path_factory):
-    return _runs(FULL, tmp_path_factory)
+def ci(tmp_path_factory):
+    return realisations(CI, KIND, tmp_path_factory.mktemp(f"ci_{KIND}"))
 
 
-def _guard(r: dict, measured: tuple) -> None:
-    """The measured level holds (a regression in the wavemaker or the MPS damping shows up here), and no
-    gauge reads more than the far field plus the 10 % target."""
-    for name, level in zip(("g1L", "g2L"), measured):
-        assert r[name]["ratio"] >= level - GUARD_MARGIN, name
-        assert r[name]["ratio"] <= 1.10, name
+@pytest.fixture(scope="module")
+def full(tmp_path_factory):
+    return realisations(FULL, KIND, tmp_path_factory.mktemp(f"full_{KIND}"))
 
 
-def test_ci_nest_height_holds_its_measured_level(ci_runs):
-    _guard(ci_runs["flexible"], MEASURED_CI["flexible"])
+def test_ci_nest_height_holds_its_measured_level(ci):
+    guard(ci, MEASURED_CI)
 
 
-def test_ci_size_piston_holds_its_measured_level(ci_runs):
-    _guard(ci_runs["piston"], MEASURED_CI["piston"])
-
-
-def test_ci_nest_height_two_wavelengths_from_wall_within_10_percent(ci_runs):
-    assert ci_runs["flexible"]["g2L"]["ratio"] == pytest.approx(1.0, abs=0.10)
-
-
-# The piston at CI size with the pressure stage at r_k: 0.835 at 2 L in the first realisation (a strict xfail then),
-# 0.901 after c068a5c (new round-off) -- inside the target by 0.001, i.e. ON THE EDGE: another realisation may
-# turn this red; re-measure and mark it with the number then (0.757 / 0.807 with the seed's r*, theta = 1)
-def test_ci_size_piston_two_wavelengths_from_wall_within_10_percent(ci_runs):
-    assert ci_runs["piston"]["g2L"]["ratio"] == pytest.approx(1.0, abs=0.10)
+def test_ci_nest_height_two_wavelengths_from_wall_within_10_percent(ci):
+    assert ci["g2L"]["ratio"] == pytest.approx(1.0, abs=0.10)
 
 
 @pytest.mark.long
-@pytest.mark.parametrize("kind", KINDS)
-def test_full_nest_height_holds_its_measured_level(full_runs, kind):
-    _guard(full_runs[kind], MEASURED_FULL[kind])
+def test_full_nest_height_holds_its_measured_level(full):
+    guard(full, MEASURED_FULL)
 
 
 @pytest.mark.long
-@pytest.mark.parametrize("kind", KINDS)
-def test_full_nest_height_two_wavelengths_from_wall_within_10_percent(full_runs, kind):
-    assert full_runs[kind]["g2L"]["ratio"] == pytest.approx(1.0, abs=0.10)
+def test_full_nest_height_two_wavelengths_from_wall_within_10_percent(full):
+    assert full["g2L"]["ratio"] == pytest.approx(1.0, abs=0.10)

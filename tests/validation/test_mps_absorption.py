@@ -163,7 +163,9 @@ def _kr(absorption: bool, case: str, tmp_path_factory) -> float:
 # long, 2026-12-16 (corrected gradient): 0.976, 0.217 (Hm0 arriving 3.41 / 4.12 mm); 0.830, 0.477 antisymmetric
 # ci with the pressure stage at r_k (theta = 0, the default since 2026-12-18 evening): 0.870, 0.220 (Hm0 arriving
 # 3.16 / 2.76 mm: a larger wave reaches the wall than the 2.41 / 2.17 mm before)
-MEASURED: dict[str, tuple[float, float]] = {"ci": (0.870, 0.220), "long": (0.906, 0.140)}
+# ci without the clamp of negative pressures (the default since 2026-12-19): 0.888, 0.181 (Hm0 arriving 3.24 /
+# 2.86 mm); long: LONG_REMEASURE below
+MEASURED: dict[str, tuple[float, float]] = {"ci": (0.888, 0.181), "long": (0.906, 0.140)}
 # Bound on the absorbing paddle's Kr: a regression guard at the measured level, NOT the theory's level (the
 # linear long-wave absorber should give 0.09 here, kr_long_wave_absorber(1, 0.1)).  History, CI case: 0.670 with
 # mps/ before 3df4b05 (plain integration of u_c), bound 0.80 set on it; 0.835 (reproduced twice) after 3df4b05

@@ -11,7 +11,9 @@ default (antisymmetric gradient), 0.166 and 0.152 with the corrected gradient, 0
 shifting and repulsion s = 1 (the defaults since 2026-12-18), 0.162 and 0.148 with the AMG rebuilt by excess
 iterations (2026-12-18: 0.1619 / 0.1481 in 803 steps against 0.1613 / 0.1480 in 804: another realisation;
 0.168 and 0.157 with the pressure stage at r_k (numerics.pressure_stage_theta = 0, the default since 2026-12-18
-evening: 812 steps; MEASURED below).  The target test is therefore ``xfail(strict=True)``: it turns red the day it starts
+evening: 812 steps); 0.183 and 0.161 without the clamp of negative pressures (pressure.clamp_negative =
+false, the default since 2026-12-19: 862 steps; MEASURED below; the price of the clamp's removal, README 'Why no
+clamp').  The target test is therefore ``xfail(strict=True)``: it turns red the day it starts
 to pass, so the target can be claimed.  A plain regression guard holds the measured level with a small margin.
 For scale: Koshizuka & Oka's own MPS curve scores 0.161 / 0.148 against the same points (the issue's "16 %"),
 and the two Martin & Moyce runs differ by 0.022 from each other (a = 1.125 in points, T <= 3, against the
@@ -37,7 +39,8 @@ TARGET = 0.08
 # d0 = L/40, corrected-gradient default (2026-12-16; 0.167 / 0.153 first corrected form); 0.154 / 0.140 with the
 # antisymmetric gradient before
 # antisymmetric gradient before; 0.162 / 0.148 with the seed's pressure stage at r* (theta = 1)
-MEASURED = {"a=2.25in": 0.168, "a=1.125in": 0.157}
+# 0.168 / 0.157 at r_k with the clamp of negative pressures (its default 2026-12-18 evening ... 2026-12-19)
+MEASURED = {"a=2.25in": 0.183, "a=1.125in": 0.161}
 GUARD_MARGIN = 0.025
 
 
@@ -78,9 +81,9 @@ def test_front_starts_at_column_and_advances(front):
     assert Z[T <= T_MAX][-1] > 2.0 and np.all(np.diff(Z[T <= T_MAX]) > -0.05)
 
 
-@pytest.mark.xfail(strict=True, reason="issue 2 target 0.08 not met at d0 = L/40: measured 0.168 (a = 2.25 in) "
-                                       "and 0.157 (a = 1.125 in) with the pressure stage at r_k (0.162 / 0.148 at "
-                                       "r*, 0.166 / 0.152 without shifting, 0.154 / 0.140 antisymmetric)")
+@pytest.mark.xfail(strict=True, reason="issue 2 target 0.08 not met at d0 = L/40: measured 0.183 (a = 2.25 in) "
+                                       "and 0.161 (a = 1.125 in) without the clamp (0.168 / 0.157 with it, 0.162 / "
+                                       "0.148 at r*, 0.166 / 0.152 without shifting, 0.154 / 0.140 antisymmetric)")
 def test_front_rms_error_target(front):
     _, _, errs = front
     assert max(errs.values()) <= TARGET

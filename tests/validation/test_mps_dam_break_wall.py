@@ -38,6 +38,9 @@ close pairs that used to fling single particles (not isolated further).
 With the pressure stage at r_k (numerics.pressure_stage_theta = 0, the default since 2026-12-18 evening): 1 501
 steps, min dt 1.0e-3 s, max fluid speed 4.83 m/s, fluid 800/800; P1 first-impact raw peak 0.734 at 3.979 (smoothed
 0.371 at 3.882), overall raw peak 1.290 at 5.871 (smoothed 0.638), mean over [3, 6] 0.364 (experiment 0.628).
+Without the clamp of negative pressures (the default since 2026-12-19): 1 502 steps, min dt 9.6e-4 s, max fluid
+speed 6.28 m/s, fluid 800/800; P1 first-impact raw peak 1.341 at 3.789 (smoothed 0.404 at 3.764), mean over
+[3, 6] 0.342.
 Finer (2026-12-18 late, ``benchmarks/mps_standing_wave_study.py --dam-break-wall --set particle_spacing_m=D``, one
 thread): H/40 (3 200 particles) first stopped at t = 1.114 s as "escaped" with a particle at x = 3.2275 m still in
 front of the right wall's first row (3.2325 m: 3.22 m is off the 0.015 m lattice), a false stop of the old fixed

@@ -47,7 +47,7 @@ ratios at 1 L are 0.914 / 0.729 (kh 0.5, h/d0 10 / 15), 0.753 / 0.932 / 0.773 (k
 still NOT monotonic in d0 and still outside 5 % everywhere.)  Every target test is
 therefore ``xfail(strict=True)`` with the measured number, and a guard test holds the measured level
 (GUARD_MARGIN).  Wall times on the shared 2 cores were 15-45 min per case (300-600 ms per step, 10-20 MPS jobs
-running); alone, ~25 ms per 3 000-particle step, i.e. ~95 s for the CI case.
+running); alone, ~25 ms per 3 000-particle step, i.e. ~95 s for one CI run (three realisations since 2026-12-19: ~2 min on one thread).
 """
 
 from __future__ import annotations
@@ -93,6 +93,11 @@ TARGET = 0.05
 # the pressure stage: 0.964, 0.998) -- inside 5 %, by a margin smaller than one realisation's scatter; after
 # c068a5c (Cholesky coarse inverse: new round-off, another realisation) 0.928, H(1.5 L)/H(0.5 L) 0.920 (0.5 L:
 # 1.02 of Biesel) -- outside again: mean of the three theta = 0 runs 0.948, on the 5 % edge
+# Without the clamp of negative pressures (pressure.clamp_negative = false, the default since 2026-12-19; README "Why
+# no clamp"): (2.0, 15) 0.949 at dt_max 1 ms; the CI case now runs three realisations (REALISATIONS_DT_MAX) and is
+# judged by their mean: 0.929 / 0.912 / 0.956 at dt_max 0.90 / 0.925 / 0.95 ms, mean 0.933 (H(1.5 L)/H(0.5 L)
+# 1.004 / 0.945 / 0.938) -- the 5 % target missed by 1.7 %.  The long cases below were measured with the clamp
+# (not re-run; their guards have GUARD_MARGIN 0.10).
 # -m long at theta = 0 (same evening, one thread): 0.886 / 0.887 (kh 0.5, h/d0 10 / 15; H(1.5 L)/H(0.5 L) 0.797 /
 # 0.890), 0.830 / 0.984 / 0.883 (kh 1, h/d0 10 / 15 / 20; 0.897 / 0.908 / 1.040): kh 1 at h/d0 15 and kh 2 meet 5 %,
 # the rest miss as before -- long waves (w dt small) lost little to the r* pressure stage; at H = 1-2 d0 their
@@ -111,7 +116,7 @@ TARGET = 0.05
 # INSIDE 5 %: kh 0.5 needs h/d0 ~30, i.e. a wave height of ~3 spacings
 MEASURED: dict[tuple[float, int], float] = {(0.5, 10): 0.886, (0.5, 15): 0.887, (0.5, 20): 0.891, (0.5, 30): 0.968,
                                              (1.0, 10): 0.830, (1.0, 15): 0.984, (1.0, 20): 0.883,
-                                             (2.0, 15): 0.928}
+                                             (2.0, 15): 0.933}
 GUARD_MARGIN = 0.10
 
 
@@ -120,7 +125,7 @@ def window(wave: Wave, x: float) -> tuple[float, float]:
     return t0, t0 + 2 * wave.T
 
 
-def simulate(kh: float, R: int, tmpdir: str):
+def simulate(kh: float, R: int, tmpdir: str, dt_max_s: float = 1e-3):
     w = Wave(kh, H_DEPTH)
     w.check()
     d0 = H_DEPTH / R
@@ -129,14 +134,14 @@ def simulate(kh: float, R: int, tmpdir: str):
     stroke = f"{tmpdir}/stroke_kh{kh}_R{R}.nc"
     piston_stroke(stroke, w, S, dur + w.T, ramp_periods=RAMP_PERIODS)
     xg = [f * w.L for f in GAUGES_L]
-    opt = flume(w, d0, dur, stroke, xg, x_toe=X_TOE_L[kh] * w.L)
+    opt = flume(w, d0, dur, stroke, xg, x_toe=X_TOE_L[kh] * w.L, dt_max_s=dt_max_s)
     ds, steps, wall, m = run(opt)
     t = ds.time.values
     HS = {f: fit_height(t, ds[f"g{j}"].values, w.omega, *window(w, x)) / S
           for j, (f, x) in enumerate(zip(GAUGES_L, xg))}
     ratio = HS[1.0] / w.HS
     damping = HS[1.5] / HS[0.5]
-    print(f"\nbiesel kh={kh:.2f} h/d0={R}: H/S at 1 L = {HS[1.0]:.3f} (Biesel {w.HS:.3f}), ratio {ratio:.3f} "
+    print(f"\nbiesel kh={kh:.2f} h/d0={R} dt_max={dt_max_s * 1e3:.3f} ms: H/S at 1 L = {HS[1.0]:.3f} (Biesel {w.HS:.3f}), ratio {ratio:.3f} "
           f"(error {100 * (ratio - 1):+.1f} %); H/S at 0.5 L {HS[0.5]:.3f}, 1.5 L {HS[1.5]:.3f}: "
           f"H(1.5L)/H(0.5L) = {damping:.3f}; {m.particles.n} particles, {steps} steps, {wall:.0f} s wall")
     return ratio, damping
@@ -162,9 +167,22 @@ def test_stroke_file_follows_the_contract(tmp_path):
 _RESULTS: dict[tuple[float, int], tuple[float, float]] = {}  # one run per case serves the target and the guard
 
 
+#: realisations per case: dt_max values [s].  The CI case runs three and is judged by their mean: at H = 1.5 d0 one
+#: realisation scatters by a few per cent (0.928-0.964 over four runs of the theta = 0 code), which would flip a
+#: strict verdict on every round-off change.  At h = 0.05 m, d0 = 3.3 mm the celerity bound 0.2 d0 / sqrt(g h) =
+#: 0.95 ms sets dt; 0.90 and 0.925 ms bind instead -- a 5 % smaller step, negligible for the symplectic pressure
+#: stage (no time-step damping), enough to give another realisation.  The long cases run once (1e-3 s).
+REALISATIONS_DT_MAX: dict[tuple[float, int], tuple[float, ...]] = {(2.0, 15): (0.90e-3, 0.925e-3, 0.95e-3)}
+
+
 def _check(kh, R, tmp_path_factory):
     if (kh, R) not in _RESULTS:
-        _RESULTS[(kh, R)] = simulate(kh, R, str(tmp_path_factory.mktemp(f"biesel_{kh}_{R}")))
+        runs = [simulate(kh, R, str(tmp_path_factory.mktemp(f"biesel_{kh}_{R}")), dt)
+                for dt in REALISATIONS_DT_MAX.get((kh, R), (1e-3,))]
+        _RESULTS[(kh, R)] = tuple(float(np.mean(v)) for v in zip(*runs))
+        if len(runs) > 1:
+            print(f"biesel kh={kh:.2f} h/d0={R}: mean of {len(runs)} realisations: ratio {_RESULTS[(kh, R)][0]:.3f} "
+                  f"({', '.join(f'{r[0]:.3f}' for r in runs)}), H(1.5L)/H(0.5L) {_RESULTS[(kh, R)][1]:.3f}")
     ratio, damping = _RESULTS[(kh, R)]
     assert np.isfinite(ratio) and 0.0 < damping < 1.5
     return ratio

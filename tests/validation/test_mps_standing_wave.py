@@ -47,8 +47,8 @@ OMEGA = np.sqrt(G * K * np.tanh(K * H))
 T_LIN = 2 * np.pi / OMEGA
 PERIODS = 2
 TARGET = 0.95
-MEASURED = 0.982  # amplitude ratio per period, pressure stage at r_k (theta = 0, 2026-12-18 evening), this test
-# (2 periods); 0.952 at r* with shifting + corrected gradient s = 1 (2026-12-18);
+MEASURED = 0.983  # amplitude ratio per period, this test (2 periods), without the clamp of negative pressures (the
+# default since 2026-12-19); 0.982 with it at r_k (theta = 0, 2026-12-18 evening); 0.952 at r* with shifting + corrected gradient s = 1 (2026-12-18);
 # 0.884 without shifting (s = 2, 2026-12-16), 0.937 first corrected form, 0.636 antisymmetric
 GUARD = 0.90  # the measured level less the spread of dt perturbations (+-0.05, benchmarks/mps_standing_wave_study.py)
 

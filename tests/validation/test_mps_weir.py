@@ -58,7 +58,8 @@ T_STEADY = 1.0     # s: start-up (release of the initial water, reservoir level 
 CREST_Z = 0.05     # m, crest face on the lattice
 WEIR_FACE_X = 0.35
 TARGET = 0.10
-MEASURED_RATIO = 0.949  # d0 = 5 mm, rounded nose r = 0.02 m, pressure stage at r_k (theta = 0, 2026-12-18 evening);
+MEASURED_RATIO = 0.951  # d0 = 5 mm, rounded nose r = 0.02 m, without the clamp of negative pressures (2026-12-19);
+# 0.949 with it, pressure stage at r_k (theta = 0, 2026-12-18 evening);
 # 0.942 with particle shifting + s = 1 at r* (2026-12-18); 0.904 before
 # (corrected gradient s = 2, no shifting, 2026-12-16; sharp corner: 0.885)
 GUARD_MARGIN = 0.03
