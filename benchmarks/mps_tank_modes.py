@@ -46,6 +46,31 @@ realisations):
   (7.25e-3, 1.37, 1.82).  Adopted as the default on 2026-12-19 after the CI nest (five realisations per
   setting: no difference beyond the scatter), the weir, inflow, low-crest and absorption tests (README "Why no
   clamp"); every "defaults" in this docstring before that line had the clamp on.
+  The fast wave at kh 1.88 (2026-12-19, clamp off; ``mode 0.501 0.3 0.02 0.02 [--set ...]``, 3 periods, 3-9 s
+  each; the tank is 25 spacings long and its walls act at 0 and 0.50 m, so the 0.2 % length offset is not it):
+  defaults w/omega_lin 1.044, ratio 0.934 per period; eigen floor 0.25 / 0.1 1.041 / 1.041 (0.874); stabiliser
+  s 0.5 1.039 (0.939); surface_beta 0.93 / 0.99 1.047 / 1.049 (0.859 / 0.957); mixed_gamma 0 1.053 (0.931);
+  shifting null 1.049; collision null 1.044; viscosity false 1.047 (0.905); re_density 2.1 1.045 (0.855); standard
+  gradient 1.105 (0.719) -- no option removes the 4-5 %.  dt_max (the celerity bound, 0.2 d0 / sqrt(g h) = 2.33
+  ms, does not bind below it): 0.25 / 0.5 / 1 / 1.5 / 2 / 2.1 ms 1.128 / 1.030 / 1.044 / 1.035 / 1.050 / 1.039
+  (ratio 0.623 / 0.913 / 0.934 / 0.960 / 0.969 / 0.947): a step well below the celerity bound is noisier (0.25 ms
+  with mixed_gamma 0 / 0.000115 / 0.00107: 1.038 / 1.092 / 1.022, ratio 0.847 / 0.894 / 0.745 -- not the gamma
+  term alone: every projection of the disordered lattice's divergence error adds noise, and a smaller step makes
+  more of them), so this tank at dt_max 1 ms (and the damping numbers above) is pessimistic against the
+  production cases, which run at the celerity bound.  Resolution (dt_max = d0 / 10 m/s): d0 0.04 / 0.02 / 0.01
+  w/omega_lin 0.978 / 1.050 (1.039 at 2.1 ms) / 1.027 (1.030 at 1.05 ms; ratio 0.78-0.83 / 0.947-0.969 /
+  0.948-0.984): from h/d0 15 to 30
+  the excess falls by ~1.6x, like kh 0.47's 1.7 % -> 1.2 %.  The dispersion error is the scheme's, converging
+  slowly; its cause is not isolated.  Options 2026-12-19 (dt_max 2 ms): re_laplacian 4.0 1.040; re_density 2.5
+  1.032 (0.890); both 4.0 1.036 (0.980); pressure_stage_theta 1 1.036 -- within the +-0.007 of a realisation.
+  Two script-level experiments, not kept: (1) the PPE Laplacian made exact for the hydrostatic field on cut
+  neighbourhoods (b_i -= rho g sum_j a_ij (z_i - z_j)): 1.042 (0.928) against 1.050 (0.969), and still water's
+  top rows jitter more (0.059-0.066 against 0.040-0.044 m/s); (2) the gradient of a free-surface particle taken
+  as the least-squares slope of its non-surface fluid neighbours (its own Dirichlet p = 0 left out): particles
+  leave through the top within 0.15-0.18 s -- the own p_i = 0 in (p_j - p_i) is what ties a surface particle
+  to the water below (it is the free surface's restoring force in this scheme), so any surface-gradient change
+  has to keep it.  In still water at t = 0.02 s the default gradient gives the surface rows 0.75-0.96 of rho g
+  (two rows flagged free at h/d0 15: z = 0.27 and 0.29 m).
   At d0 0.01 m (h/d0 30): a = 1.5 / 3 d0 0.950 / 0.945, w/omega_lin 1.012 / 1.013 (1.014-1.027 at h/d0 15):
   the linear loss falls slowly with d0 (6.5 -> 5 % per period) and no option tried removes it.
   Frequency at h/d0 15 (d0 0.02 m, a 0.01 m, one run each): w/omega_lin 1.017 / 1.025 / 1.029 / 1.035 / 1.059 /

@@ -52,6 +52,9 @@
 #   2026-12-18, particle shifting on (repulsion s = 1): into the channel 1.01e-2 m3/s/m (95 % 9.4e-3 ... 1.2e-2, 4/4;
 #   drain 195 particles = 0.122 m3/m), over the crest 9.9e-3 (1.31 of EurOtop, 1.65 of Goda), beyond the channel
 #   6.6e-5 (one particle in one of the 4 waves reached the hinterland).
+#   2026-12-19, no clamp of negative pressures (the default since; flume-nest run + report DIR --skip 5.7, 3 min on
+#   one thread): into the channel 9.8e-3 m3/s/m (95 % 9.2e-3 ... 1.07e-2, 4/4; drain 189 particles), over the crest
+#   9.8e-3 (1.30 of EurOtop, 1.63 of Goda), beyond the channel 0; ran through.
 # Expected run time: 15 200 near-field steps (dt = 1e-3 s); measured 8.1 min end to end (far field ~3 s) while the
 # box ran at load ~18 on 2 cores (this job got 44 % of a core, 209 s CPU); idle estimate 2-3.5 min.
 # Fine run (not done): particle_spacing_m 0.0125 (lattice-aligned, ~6 000 fluid particles; ~4-8x the cost).

@@ -27,6 +27,9 @@
 #   2026-12-18, particle shifting on (repulsion s = 1): into the channel 4.1e-3 m3/s/m (95 % 3.5e-3 ... 5.4e-3, 4/4;
 #   drain 152 particles), over the crest 3.4e-3 (0.22 of EurOtop's 1.5e-2, 0.24 of Goda), beyond 0: still less
 #   than case 1 (1.0e-2).
+#   2026-12-19, no clamp of negative pressures (the default since; flume-nest run + report DIR --skip 5.7, 3 min on
+#   one thread): into the channel 4.6e-3 m3/s/m (95 % 3.7e-3 ... 6.1e-3, 4/4; drain 168 particles), over the crest
+#   3.7e-3 (0.25 of EurOtop's 1.5e-2, 0.27 of Goda), beyond 0; ran through.
 # Run time: 15 200 near-field steps; measured 10.2 min at load ~15 on 2 cores (35 % of a core, 215 s CPU); idle
 # estimate 2-4 min.
 name: low_crest_seawall_h27

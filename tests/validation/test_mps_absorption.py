@@ -164,8 +164,9 @@ def _kr(absorption: bool, case: str, tmp_path_factory) -> float:
 # ci with the pressure stage at r_k (theta = 0, the default since 2026-12-18 evening): 0.870, 0.220 (Hm0 arriving
 # 3.16 / 2.76 mm: a larger wave reaches the wall than the 2.41 / 2.17 mm before)
 # ci without the clamp of negative pressures (the default since 2026-12-19): 0.888, 0.181 (Hm0 arriving 3.24 /
-# 2.86 mm); long: LONG_REMEASURE below
-MEASURED: dict[str, tuple[float, float]] = {"ci": (0.888, 0.181), "long": (0.906, 0.140)}
+# 2.86 mm); long 0.877, 0.271 (Hm0 arriving 5.38 / 5.18 mm; with the clamp 0.906, 0.140: the absorbing run's Kr
+# doubled in this realisation, still far inside KR_BOUND 0.60; one realisation each, not separated from scatter)
+MEASURED: dict[str, tuple[float, float]] = {"ci": (0.888, 0.181), "long": (0.877, 0.271)}
 # Bound on the absorbing paddle's Kr: a regression guard at the measured level, NOT the theory's level (the
 # linear long-wave absorber should give 0.09 here, kr_long_wave_absorber(1, 0.1)).  History, CI case: 0.670 with
 # mps/ before 3df4b05 (plain integration of u_c), bound 0.80 set on it; 0.835 (reproduced twice) after 3df4b05
