@@ -70,7 +70,15 @@ realisations):
   leave through the top within 0.15-0.18 s -- the own p_i = 0 in (p_j - p_i) is what ties a surface particle
   to the water below (it is the free surface's restoring force in this scheme), so any surface-gradient change
   has to keep it.  In still water at t = 0.02 s the default gradient gives the surface rows 0.75-0.96 of rho g
-  (two rows flagged free at h/d0 15: z = 0.27 and 0.29 m).
+  (two rows flagged free at h/d0 15: z = 0.27 and 0.29 m; after 0.5 s only the top row, n/n0 0.65-0.96, the second
+  row sits at 0.975-1.001).  surface_beta, five realisations each (dt_max 1.96-2.04 ms): 0.93 / 0.95 / 0.97 /
+  0.98 / 0.99: w/omega_lin 1.048 / 1.044 / 1.045 / 1.041 / 1.042 (sd 0.001-0.007), ratio 0.924 / 0.935 / 0.945 /
+  0.961 / 0.954 (sd 0.02-0.05) -- no effect beyond the scatter; still water's top rows at 2-4 s 0.083-0.087 /
+  0.049-0.057 / 0.040-0.044 / - / 0.039-0.054 m/s: 0.97 is the quietest.  Gravity halved / doubled
+  (``--set fluid.gravity_m_s2=``, dt_max 2 / 1.98 ms): w / (omega_lin sqrt(g / 9.81)) 1.039 / 1.037 and 1.033 /
+  1.033 -- the excess scales with sqrt(g), so it is a dispersion (geometry) error, not a stiffness added to
+  gravity's (a lattice spring would weigh more at low g).  Repulsion s 0.25 / 0.5 / 1.5 (three realisations
+  each): 1.044 / 1.035 / 1.040 (s 1: 1.045) -- not the p_hat term either.
   At d0 0.01 m (h/d0 30): a = 1.5 / 3 d0 0.950 / 0.945, w/omega_lin 1.012 / 1.013 (1.014-1.027 at h/d0 15):
   the linear loss falls slowly with d0 (6.5 -> 5 % per period) and no option tried removes it.
   Frequency at h/d0 15 (d0 0.02 m, a 0.01 m, one run each): w/omega_lin 1.017 / 1.025 / 1.029 / 1.035 / 1.059 /

@@ -10,11 +10,14 @@
 # section, at the toe Hm0 = 0.109 m, T_m-1,0 = 1.52 s, Tp = 1.63 s.  Expected q (coupling.formulas, Rc = 0.025 m,
 # h = 0.15 m, tan(theta) = 1/30): EurOtop 2018 eq 7.7 (impulsive, h^2/(Hm0 L_m-1,0) = 0.057) 3.7e-3 m3/s/m, Goda
 # 2009 2.7e-3 m3/s/m.  Stroke (drift-corrected): -0.094 ... +0.160 m, inside the paddle's -0.25 ... +0.25 m.  At
-# this resolution the MPS waves lose ~25 % of their height between the paddle and the wall (measured in the
-# regular case), so the simulated q falls well below the formulas (regular case: 0.16-0.22 of them); this variant
-# was not run to the end before it was committed (its far field and stroke were checked: the stroke fits the
-# paddle's room).
-# Expected run time: ~80 000 near-field steps, about 20-30 min on 2 cores (the regular case runs ~50-70 steps/s).
+# Simulated (2026-12-19, first run to the end; defaults of that day, no clamp of negative pressures; ``flume-nest
+# run`` + ``flume-nest report DIR --freeboard 0.025 --skip 4.8``): ran through the 80 s; q_crest 2.05e-3 m3/s/m
+# (95 % bootstrap over waves 1.43e-3 ... 2.56e-3; 40 of 49 waves overtop) = 0.55 of EurOtop 2018 (3.7e-3, the
+# report's toe Hm0 0.110 m, T_m-1,0 1.52 s), 0.76 of Goda 2009 (2.7e-3); at the apron end 1.93e-3; 363 particles
+# left over the weir; the absorber hit the paddle's room in 343 steps (counted in probes.nc).  The regular case
+# gives 1.33 of EurOtop at the same resolution; why the irregular run sits lower is not separated (one realisation
+# each).
+# Run time: 15 min end to end on 2 cores (2 numba threads, the other core busy) for the 80 s.
 #   flume-nest report DIR --freeboard 0.025 --skip 4.8
 #
 name: goda_vertical_wall_irregular

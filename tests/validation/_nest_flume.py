@@ -20,9 +20,9 @@ its flux); the flexible wall moves with the Nwogu profile (within ~1 % of Airy's
 far-field height, less what the MPS loses at its resolution.
 
 Sizes: ``CI`` (default suite): h = 0.15 m, T = 0.7 s (kh = 1.39, L = 0.676 m), H = 28 mm at the section,
-d0 = 0.01 m (h/d0 = 15, L/d0 = 68, H/d0 = 2.8), dt_max 2e-3 s, a 3.2 m flume, 3 242 MPS steps per kind;
+d0 = 0.01 m (h/d0 = 15, L/d0 = 68, H/d0 = 2.8), dt_max 2e-3 s, a 3.2 m flume, 3 933 MPS steps per run (~70 s);
 ``FULL`` (``-m long``): the same waves at d0 = 0.0075 m (h/d0 = 20, L/d0 = 90) -- a resolution step, the CI
-case already being the issue's statement (2 L).
+case already being the issue's statement (2 L); 5 243 steps per run (~3.5 min).
 
 Realisations (since 2026-12-19): one run is one chaotic realisation of the particle field, and at CI size a
 3-period window at one gauge scatters by sd 0.02-0.04 from run to run (five runs per kind and setting,
@@ -174,8 +174,6 @@ def report(fl: Flume, kind: str, r: dict) -> str:
 CI = Flume("ci", h=0.15, T=0.7, Hw=0.03, d0=0.01, flume=3.2, dt_max=2e-3, n_periods=3)
 FULL = Flume("full", h=0.15, T=0.7, Hw=0.03, d0=0.0075, flume=3.2, dt_max=2e-3, n_periods=3)
 
-
-KINDS = ("flexible", "piston")
 
 
 #: dt_max values of the realisations (none binds at CI or FULL size: module doc)
