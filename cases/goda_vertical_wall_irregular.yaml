@@ -9,7 +9,7 @@
 # the snapshot interval differ. Far field measured (no structure, far-field t = 13 ... 93 s): Hm0 = 0.105 m at the
 # section, at the toe Hm0 = 0.109 m, T_m-1,0 = 1.52 s, Tp = 1.63 s.  Expected q (coupling.formulas, Rc = 0.025 m,
 # h = 0.15 m, tan(theta) = 1/30): EurOtop 2018 eq 7.7 (impulsive, h^2/(Hm0 L_m-1,0) = 0.057) 3.7e-3 m3/s/m, Goda
-# 2009 2.7e-3 m3/s/m.  Stroke (drift-corrected): -0.094 ... +0.160 m, inside the paddle's -0.25 ... +0.25 m.  At
+# 2009 2.7e-3 m3/s/m.  Stroke (drift-corrected): -0.094 ... +0.160 m, inside the paddle's -0.25 ... +0.25 m.
 # Simulated (2026-12-19, first run to the end; defaults of that day, no clamp of negative pressures; ``flume-nest
 # run`` + ``flume-nest report DIR --freeboard 0.025 --skip 4.8``): ran through the 80 s; q_crest 2.05e-3 m3/s/m
 # (95 % bootstrap over waves 1.43e-3 ... 2.56e-3; 40 of 49 waves overtop) = 0.55 of EurOtop 2018 (3.7e-3, the
