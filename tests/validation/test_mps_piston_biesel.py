@@ -99,8 +99,8 @@ TARGET = 0.05
 # 1.004 / 0.945 / 0.938) -- the 5 % target missed by 1.7 %.  -m long without the clamp (same night, one thread, two
 # runs at a time): 0.878 / 0.889 / 0.883 (kh 0.5, h/d0 10 / 15 / 20; H(1.5 L)/H(0.5 L) 0.814 / 0.935 / 0.929),
 # 0.816 / 1.000 / 0.908 (kh 1, h/d0 10 / 15 / 20; 0.977 / 1.014 / 0.987) -- with the clamp 0.886 / 0.887 / 0.891 and
-# 0.830 / 0.984 / 0.883: the same within a realisation's scatter; kh 0.5 at h/d0 30 (32 min) was not re-run (0.968
-# with the clamp).
+# 0.830 / 0.984 / 0.883: the same within a realisation's scatter; kh 0.5 at h/d0 30 0.958 (H(1.5 L)/H(0.5 L)
+# 0.936, 0.98 of Biesel at 0.5 L; 1 149 s on one thread; 0.968 with the clamp) -- inside 5 %.
 # -m long at theta = 0 (same evening, one thread): 0.886 / 0.887 (kh 0.5, h/d0 10 / 15; H(1.5 L)/H(0.5 L) 0.797 /
 # 0.890), 0.830 / 0.984 / 0.883 (kh 1, h/d0 10 / 15 / 20; 0.897 / 0.908 / 1.040): kh 1 at h/d0 15 and kh 2 meet 5 %,
 # the rest miss as before -- long waves (w dt small) lost little to the r* pressure stage; at H = 1-2 d0 their
@@ -117,7 +117,7 @@ TARGET = 0.05
 # 5 % at 30: benchmarks/mps_tank_modes.py).  At h/d0 = 30 (H = 3 d0; same evening, --biesel 0.5 30, one thread,
 # 35 377 particles, 12 745 steps, 1 932 s): 0.968 (-3.2 %), H(1.5 L)/H(0.5 L) 0.939, 0.99 of Biesel at 0.5 L --
 # INSIDE 5 %: kh 0.5 needs h/d0 ~30, i.e. a wave height of ~3 spacings
-MEASURED: dict[tuple[float, int], float] = {(0.5, 10): 0.878, (0.5, 15): 0.889, (0.5, 20): 0.883, (0.5, 30): 0.968,
+MEASURED: dict[tuple[float, int], float] = {(0.5, 10): 0.878, (0.5, 15): 0.889, (0.5, 20): 0.883, (0.5, 30): 0.958,
                                              (1.0, 10): 0.816, (1.0, 15): 1.000, (1.0, 20): 0.908,
                                              (2.0, 15): 0.933}
 GUARD_MARGIN = 0.10
