@@ -50,6 +50,8 @@
 #   -- unchanged: here the paddle is only 0.77 wavelengths from the wall, so the time-step damping the change
 #   removed (exp(-pi w dt) per period) had little room to act; the low q is the breaking on the foreshore at
 #   d0 = 0.3 m (Hm0 = 8 d0), not yet isolated.
+#   2026-12-19, no clamp of negative pressures (the default since): q_crest = 9.4e-2 (95 % 4.7e-2 ... 1.5e-1; 7 of
+#   8 waves; 0.47 of EurOtop, 0.77 of Goda), q_apron_end = 4.9e-2; 131 s end to end (benchmarks/nest_harbour.py).
 #
 # Run time (end to end, `flume-nest run cases/harbour.yaml --out DIR` or benchmarks/nest_harbour.py): idle box,
 # 2026-12-16: 132.5 s (far field 1.1 s, coupler 0.05 s, near field 130.7 s for 15 007 steps, 2.9e5 fluid
