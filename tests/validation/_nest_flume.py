@@ -40,6 +40,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
+import pytest
 import xarray as xr
 
 from coupling.formulas import piston_flux_matching_ratio, spectral_parameters, wavenumber
@@ -209,3 +210,18 @@ def guard(r: dict, measured: tuple) -> None:
     for name, level in zip(("g1L", "g2L"), measured):
         assert r[name]["ratio"] >= level - GUARD_MARGIN, name
         assert r[name]["ratio"] <= 1.10, name
+
+
+def kind_fixtures(kind: str):
+    """The module-scoped fixtures ``ci`` and ``full`` of one wavemaker kind (the realisations at CI and FULL
+    size); a test module binds them as ``ci, full = kind_fixtures("piston")``."""
+
+    @pytest.fixture(scope="module")
+    def ci(tmp_path_factory):
+        return realisations(CI, kind, tmp_path_factory.mktemp(f"ci_{kind}"))
+
+    @pytest.fixture(scope="module")
+    def full(tmp_path_factory):
+        return realisations(FULL, kind, tmp_path_factory.mktemp(f"full_{kind}"))
+
+    return ci, full

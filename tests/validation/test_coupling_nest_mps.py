@@ -105,23 +105,15 @@ import pytest
 pytest.importorskip("boussinesq.model")
 pytest.importorskip("mps.model")
 
-from _nest_flume import CI, FULL, guard, realisations  # noqa: E402
+from _nest_flume import guard, kind_fixtures  # noqa: E402
 
-KIND = "flexible"
 
 #: measured mean ratios H_mps / H_far (1 L, 2 L) over the three realisations (module doc); _nest_flume.guard sits 0.05 below
 MEASURED_CI = (0.931, 0.978)
 MEASURED_FULL = (0.947, 0.984)
 
 
-@pytest.fixture(scope="module")
-def ci(tmp_path_factory):
-    return realisations(CI, KIND, tmp_path_factory.mktemp(f"ci_{KIND}"))
-
-
-@pytest.fixture(scope="module")
-def full(tmp_path_factory):
-    return realisations(FULL, KIND, tmp_path_factory.mktemp(f"full_{KIND}"))
+ci, full = kind_fixtures("flexible")
 
 
 def test_ci_nest_height_holds_its_measured_level(ci):

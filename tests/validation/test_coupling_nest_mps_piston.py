@@ -18,23 +18,15 @@ import pytest
 pytest.importorskip("boussinesq.model")
 pytest.importorskip("mps.model")
 
-from _nest_flume import CI, FULL, guard, realisations  # noqa: E402
+from _nest_flume import guard, kind_fixtures  # noqa: E402
 
-KIND = "piston"
 
 #: measured mean ratios H_mps / H_far (1 L, 2 L) over the three realisations (module doc)
 MEASURED_CI = (0.899, 0.884)
 MEASURED_FULL = (0.903, 0.922)
 
 
-@pytest.fixture(scope="module")
-def ci(tmp_path_factory):
-    return realisations(CI, KIND, tmp_path_factory.mktemp(f"ci_{KIND}"))
-
-
-@pytest.fixture(scope="module")
-def full(tmp_path_factory):
-    return realisations(FULL, KIND, tmp_path_factory.mktemp(f"full_{KIND}"))
+ci, full = kind_fixtures("piston")
 
 
 def test_ci_size_piston_holds_its_measured_level(ci):
