@@ -274,18 +274,15 @@ class Instrumented(MPSModel):
         super()._check(dt)
 
 
-def _pairs(x, z, kind, ptr, nbr, re):
-    """Interacting pairs of the gradient (fluid i, non-dummy j, 0 < r < r_e): i, j, dx, dz, r^2, w."""
-    i = np.repeat(np.arange(x.shape[0]), np.diff(ptr))
-    j = np.asarray(nbr)
-    keep = (kind[i] == FLUID) & (kind[j] != DUMMY)
-    i, j = i[keep], j[keep]
+def _pairs(x, z, kind, iptr, inbr, iw):
+    """Interacting pairs of the gradient (fluid i, non-dummy j, 0 < r < r_e) from the model's interaction list
+    (mps.kernels.neighbours.interaction_list): i, j, dx, dz, r^2, w."""
+    i = np.repeat(np.arange(x.shape[0]), np.diff(iptr.astype(np.int64)))
+    j = np.asarray(inbr, dtype=np.int64)
+    keep = (kind[i] == FLUID) & (kind[j] != DUMMY) & (iw > 0)
+    i, j, w = i[keep], j[keep], iw[keep]
     dx, dz = x[j] - x[i], z[j] - z[i]
-    r2 = dx * dx + dz * dz
-    r = np.sqrt(r2)
-    keep = (r > 0) & (r < re)
-    i, j, dx, dz, r2, r = i[keep], j[keep], dx[keep], dz[keep], r2[keep], r[keep]
-    return i, j, dx, dz, r2, re / r - 1.0
+    return i, j, dx, dz, dx * dx + dz * dz, w
 
 
 def make_gradient(name: str):
@@ -304,14 +301,14 @@ def make_gradient(name: str):
     kind_, _, sval = name.partition(":")
     s = float(sval or 1.0)
     if kind_ == "corr":  # the numba kernel (mps/kernels/gradient_corrected.py), same formula as below
-        def kernel(x, z, p, p_hat, kind, ptr, nbr, re, dim_over_n0):
-            return gradient_corrected(x, z, p, p_hat, kind, ptr, nbr, re, dim_over_n0, s, FLOOR)
+        def kernel(x, z, p, p_hat, kind, iptr, inbr, iw, dim_over_n0):
+            return gradient_corrected(x, z, p, p_hat, kind, iptr, inbr, iw, dim_over_n0, s, FLOOR)
 
         return kernel
 
-    def grad(x, z, p, p_hat, kind, ptr, nbr, re, dim_over_n0):
+    def grad(x, z, p, p_hat, kind, iptr, inbr, iw, dim_over_n0):
         n = x.shape[0]
-        i, j, dx, dz, r2, w = _pairs(x, z, kind, ptr, nbr, re)
+        i, j, dx, dz, r2, w = _pairs(x, z, kind, iptr, inbr, iw)
         if kind_ == "anti":
             f = (p[j] - p[i] + s * 2.0 * p[i]) * w / r2
         else:
@@ -565,8 +562,8 @@ def run_gradient_error(sets: list[str], gradient: str | None = None) -> str:
         P = m.particles
         f = P.kind == FLUID
         p = rho * g * (H - P.z)
-        gx, gz = kg.gradient_standard(P.x, P.z, p, p, P.kind, m.ptr, m.nbr, m.re_n, m.grad_coef)
-        cx, cz = gradient_corrected(P.x, P.z, p, p, P.kind, m.ptr, m.nbr, m.re_n, m.grad_coef, 0.0, FLOOR)
+        gx, gz = kg.gradient_standard(P.x, P.z, p, p, P.kind, *m.pairs_n, m.grad_coef)
+        cx, cz = gradient_corrected(P.x, P.z, p, p, P.kind, *m.pairs_n, m.grad_coef, 0.0, FLOOR)
         surf = f & (m.n_now < m.beta * m.n0)
         near = f & ~surf & (P.z > P.z[f].max() - 4 * m.d0)
         for name, sel in (("interior", f & ~surf & ~near), ("top 4 d0", near), ("surface rows", surf)):

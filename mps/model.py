@@ -2,7 +2,9 @@
 
 One step (seed eqs 2-13):
 
-1. neighbour list at r^k (background cells, seed §2.3.5) with a skin of 0.5 d0;
+1. neighbour list at r^k (background cells, seed §2.3.5) with a skin of 0.5 d0, and the interaction list of each
+   r_e (the pairs within it with their weights, eq 15: what the pair kernels of one set of positions loop over;
+   ``kernels/neighbours.interaction_list``);
 2. explicit stage (eqs 3-4): the explicit terms the scene asks for (gravity; viscosity eqs 17-18) give u*, and
    the particles move to r_k + theta dt u* (``numerics.pressure_stage_theta``: 1 is the seed's r*, the default
    0 keeps r_k); moving walls take their velocity at t + dt and stand theta of the way there;
@@ -71,7 +73,7 @@ class Viscosity:
 
     def add(self, m: "MPSModel", ax, az):
         P = m.particles
-        lu, lw = kv.laplacian_vector(P.x, P.z, P.vx, P.vz, P.kind, m.ptr, m.nbr, m.re_l, m.lap_coef)
+        lu, lw = kv.laplacian_vector(P.vx, P.vz, P.kind, *m.pairs_l, m.lap_coef)
         ax += self.nu * lu
         az += self.nu * lw
 
@@ -89,8 +91,8 @@ class StandardSource:
 
     def densities(self, m: "MPSModel"):
         """n* at r* (eq 5); this source needs nothing else there."""
-        P = m.particles
-        return number_density(P.x, P.z, m.ptr, m.nbr, m.re_n), None
+        iptr, _, iw = m.stage_pairs_n
+        return number_density(iptr, iw), None
 
     def rhs(self, m: "MPSModel", free, n_star, div_star, dt):
         return kp.source_standard(free, n_star, m.n0, self.relaxation * m.rho / dt**2)
@@ -108,7 +110,7 @@ class MixedSource:
     def densities(self, m: "MPSModel"):
         """n* and div u* at r*, in one pass over the pairs."""
         P = m.particles
-        return kp.density_divergence(P.x, P.z, P.vx, P.vz, m.ptr, m.nbr, m.re_n, m.grad_coef)
+        return kp.density_divergence(P.x, P.z, P.vx, P.vz, *m.stage_pairs_n, m.grad_coef)
 
     def rhs(self, m: "MPSModel", free, n_star, div_star, dt):
         return kp.source_mixed(free, div_star, m.n_k, m.n0, m.rho / dt, m.rho / dt**2, self.gamma)
@@ -223,6 +225,8 @@ class MPSModel:
         self.ppe_iterations = 0
         self.ppe_unconverged = 0
         self.ptr = self.nbr = None
+        self.pairs_n = self.pairs_l = None  # interaction lists at r_k (kernels/neighbours.interaction_list)
+        self.stage_pairs_n = self.stage_pairs_l = None  # ... at the pressure stage's positions
         self.n_k = None
         self._neighbours()
         self.n_now = self.n_list
@@ -253,10 +257,21 @@ class MPSModel:
         cell = kn.cell_index(P.x, P.z, self.gx0, self.gz0, self.cell_size, self.ncx, self.ncz)
         order, start = kn.counting_sort(cell, self.ncx * self.ncz)
         # n_list: the number density at these positions (r_e of eq 16), summed while the list is built
-        self.ptr, self.nbr, self.n_list = kn.build_list(P.x, P.z, cell, order, start, self.ncx, self.ncz,
-                                                        self.r_list, self.list_width, self.n_active, self.re_n,
-                                                        CELL_REACH)
+        self.ptr, self.nbr, self.n_list, *pairs = kn.build_list(P.x, P.z, cell, order, start, self.ncx, self.ncz,
+                                                                self.r_list, self.list_width, self.n_active,
+                                                                self.re_n, CELL_REACH)
+        self.pairs_n = tuple(pairs)
+        self.pairs_l = self.pairs_n if self.re_l == self.re_n else \
+            kn.interaction_list(P.x, P.z, self.ptr, self.nbr, self.re_l)
         return cell
+
+    def _interactions(self):
+        """The interaction lists (pairs within r_e, with their weights) of the density and Laplacian radii at
+        the particles' present positions, from the neighbour list; one list when the radii are equal."""
+        P = self.particles
+        pn = kn.interaction_list(P.x, P.z, self.ptr, self.nbr, self.re_n)
+        pl = pn if self.re_l == self.re_n else kn.interaction_list(P.x, P.z, self.ptr, self.nbr, self.re_l)
+        return pn, pl
 
     def _resort(self):
         """Reorder particles by cell for memory locality, keeping non-dummy particles first."""
@@ -331,6 +346,10 @@ class MPSModel:
             raise Diverged(f"near field: non-finite velocity after the explicit stage at t = {self.t:.4f} s")
         if vstar * dt > 0.5 * SKIN * self.d0:  # moved further than the list skin allows: rebuild
             self._neighbours()
+        # the pressure stage's interacting pairs: at theta = 0 nothing has moved since the list was built
+        # (moving walls stand where they were placed), so the lists at r_k serve
+        self.stage_pairs_n, self.stage_pairs_l = (self.pairs_n, self.pairs_l) if self.theta == 0.0 \
+            else self._interactions()
         c2 = _time.perf_counter()
         tm["explicit"] += c2 - c1
 
@@ -342,8 +361,7 @@ class MPSModel:
         free = kp.free_surface(n_star, m, self.beta * self.n0)
         diag_extra = 0.0 if self.sound_speed is None else 1.0 / (self.sound_speed * dt) ** 2
         free_diag = self.lap_coef * self.n0_lap
-        indptr, indices, data = kp.assemble(P.x, P.z, free, m, self.ptr, self.nbr, self.re_l,
-                                            self.lap_coef, diag_extra, free_diag)
+        indptr, indices, data = kp.assemble(free, m, *self.stage_pairs_l, self.lap_coef, diag_extra, free_diag)
         A = sp.csr_matrix((data, indices, indptr), shape=(m, m))
         b = self.source.rhs(self, free, n_star, div_star, dt)
         if diag_extra and self.source.pressure_rate_form:
@@ -365,9 +383,9 @@ class MPSModel:
         tm["ppe_solve"] += c4 - c3
 
         # correction (eqs 6, 11, 13)
-        p_hat = None if getattr(self.gradient, "own_p_hat", False) else \
-            kg.pressure_min(P.x, P.z, P.p, P.kind, self.ptr, self.nbr, self.re_n)
-        gx, gz = self.gradient(P.x, P.z, P.p, p_hat, P.kind, self.ptr, self.nbr, self.re_n, self.grad_coef)
+        iptr, inbr, iw = self.stage_pairs_n
+        p_hat = None if getattr(self.gradient, "own_p_hat", False) else kg.pressure_min(P.p, P.kind, iptr, inbr)
+        gx, gz = self.gradient(P.x, P.z, P.p, p_hat, P.kind, iptr, inbr, iw, self.grad_coef)
         kg.correct(P.x, P.z, P.vx, P.vz, gx, gz, P.kind, dt / self.rho, dt, (1.0 - self.theta) * dt)
         for place in self.walls_to_place:
             place()

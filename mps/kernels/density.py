@@ -14,60 +14,17 @@ def weight(r, re):
     return re / r - 1.0
 
 
-@nb.njit(cache=True, inline="always")
-def row_weights(i, x, z, ptr, nbr, re, w):
-    """w[k] = w(|r_j - r_i|) (eq 15) for the k-th listed neighbour j = nbr[ptr[i] + k] of particle i: the same
-    value as :func:`weight` (also for NaN input) but without a branch, so that LLVM vectorises the square
-    roots and divisions of a whole row.  The pair kernels take their weights from this buffer and keep their
-    own sums in list order (so the same bits as with :func:`weight` in the sum loop): a row's sqrt/div chain
-    was the latency of those loops.  Measured 2026-12-18 (0.01 m dam break at t = 0.01 s, best of 40, one /
-    two threads, ms): number density 4.8 / 3.1 -> 3.3 / 2.3, density + divergence 8.0 / 5.2 -> 5.7 / 3.8,
-    corrected gradient 10.6 / 7.6 -> 8.4 / 6.2, viscosity 4.3 / 3.1 -> 3.3 / 2.4.  Not used where it did not
-    pay: the PPE assembly and the shift (they skip dummies or out-of-range pairs before the square root: 4.0
-    -> 5.8 and 3.7 -> 5.2 ms with it) and the neighbour-list scan (5.8 -> 6.6 ms)."""
-    xi = x[i]
-    zi = z[i]
-    p0 = ptr[i]
-    for k in range(ptr[i + 1] - p0):
-        j = nbr[p0 + k]
-        dx = x[j] - xi
-        dz = z[j] - zi
-        r = np.sqrt(dx * dx + dz * dz)
-        v = re / r - 1.0
-        w[k] = v if ~((r >= re) | (r <= 0.0)) else 0.0
-
-
-@nb.njit(cache=True)
-def max_row(ptr, n):
-    """The longest row of a CSR list over its first n rows (the size of a :func:`row_weights` buffer)."""
-    m = 0
-    for i in range(n):
-        m = max(m, np.int64(ptr[i + 1]) - np.int64(ptr[i]))
-    return m
-
-
-@nb.njit(cache=True)
-def n_chunks(n):
-    """Row blocks of a pair kernel's parallel loop: each block allocates one weight buffer (numba's static
-    schedule gives each thread a contiguous run of blocks, like ``prange(n)`` does with the rows)."""
-    return max(1, min(n, 256))
-
-
 @nb.njit(cache=True, parallel=True)
-def number_density(x, z, ptr, nbr, re):
-    """n_i = sum_{j != i} w(|r_j - r_i|)   (seed eq 16), over every listed neighbour of any kind."""
-    n = x.shape[0]
+def number_density(iptr, iw):
+    """n_i = sum_{j != i} w(|r_j - r_i|)   (seed eq 16), over the interaction list of radius r_e
+    (``neighbours.interaction_list``: every neighbour kind), in list order."""
+    n = iptr.shape[0] - 1
     out = np.zeros(n)
-    nc = n_chunks(n)
-    width = max_row(ptr, n)
-    for c in nb.prange(nc):
-        w = np.empty(width)
-        for i in range(c * n // nc, (c + 1) * n // nc):
-            row_weights(i, x, z, ptr, nbr, re, w)
-            s = 0.0
-            for k in range(ptr[i + 1] - ptr[i]):
-                s += w[k]
-            out[i] = s
+    for i in nb.prange(n):
+        s = 0.0
+        for k in range(iptr[i], iptr[i + 1]):
+            s += iw[k]
+        out[i] = s
     return out
 
 

@@ -6,34 +6,33 @@ from __future__ import annotations
 import numba as nb
 import numpy as np
 
-from .density import weight
 from .kinds import DUMMY, FLUID
 
 
 @nb.njit(cache=True, parallel=True)
-def pressure_min(x, z, p, kind, ptr, nbr, re):
-    """p_hat_i = min(p_i, p_j : |r_ij| < r_e, j not dummy)   (Koshizuka & Oka 1996 stabilisation)."""
-    n = x.shape[0]
+def pressure_min(p, kind, iptr, inbr):
+    """p_hat_i = min(p_i, p_j : |r_ij| < r_e, j not dummy)   (Koshizuka & Oka 1996 stabilisation), over the
+    interaction list of radius r_e (``neighbours.interaction_list``)."""
+    n = iptr.shape[0] - 1
     out = p.copy()
     for i in nb.prange(n):
         m = p[i]
-        for k in range(ptr[i], ptr[i + 1]):
-            j = nbr[k]
+        for k in range(iptr[i], iptr[i + 1]):
+            j = inbr[k]
             if kind[j] == DUMMY:
                 continue
-            dx = x[j] - x[i]
-            dz = z[j] - z[i]
-            if dx * dx + dz * dz < re * re and p[j] < m:
+            if p[j] < m:
                 m = p[j]
         out[i] = m
     return out
 
 
 @nb.njit(cache=True, parallel=True)
-def gradient_standard(x, z, p, p_hat, kind, ptr, nbr, re, dim_over_n0):
+def gradient_standard(x, z, p, p_hat, kind, iptr, inbr, iw, dim_over_n0):
     """[grad p]_i = (D/n0) sum_j (p_j - p_hat_i) r_ij / |r_ij|^2 w(|r_ij|)  (seed eq 13, with |r_ij|^2 as
-    in Koshizuka & Oka 1996), fluid i, non-dummy j."""
-    n = x.shape[0]
+    in Koshizuka & Oka 1996), fluid i, non-dummy j of the interaction list of radius r_e
+    (``neighbours.interaction_list``: pairs j, weights w)."""
+    n = iptr.shape[0] - 1
     gx = np.zeros(n)
     gz = np.zeros(n)
     for i in nb.prange(n):
@@ -41,15 +40,15 @@ def gradient_standard(x, z, p, p_hat, kind, ptr, nbr, re, dim_over_n0):
             continue
         sx = 0.0
         sz = 0.0
-        for k in range(ptr[i], ptr[i + 1]):
-            j = nbr[k]
+        for k in range(iptr[i], iptr[i + 1]):
+            j = inbr[k]
             if kind[j] == DUMMY:
                 continue
-            dx = x[j] - x[i]
-            dz = z[j] - z[i]
-            r2 = dx * dx + dz * dz
-            wij = weight(np.sqrt(r2), re)
+            wij = iw[k]
             if wij > 0.0:
+                dx = x[j] - x[i]
+                dz = z[j] - z[i]
+                r2 = dx * dx + dz * dz
                 f = (p[j] - p_hat[i]) / r2 * wij
                 sx += f * dx
                 sz += f * dz
@@ -59,16 +58,17 @@ def gradient_standard(x, z, p, p_hat, kind, ptr, nbr, re, dim_over_n0):
 
 
 @nb.njit(cache=True, parallel=True)
-def gradient_antisymmetric(x, z, p, p_hat, kind, ptr, nbr, re, dim_over_n0):
+def gradient_antisymmetric(x, z, p, p_hat, kind, iptr, inbr, iw, dim_over_n0):
     """Momentum-conserving pair gradient (the idea of CMPS, Khayyer & Gotoh 2008): the pair coefficient is
     symmetric in i, j, so the pair forces on i and j are equal and opposite:
 
         [grad p]_i = (D/n0) sum_j (p_i + p_j) r_ij / |r_ij|^2 w(|r_ij|)
 
-    (in a full neighbourhood sum_j r_ij w/|r_ij|^2 = 0, so this is eq 13 without p_hat).  ``p_hat`` is unused
-    here; the CMPS stabiliser p_hat_i + p_hat_j as we read it cancels the gradient of a linear field (p - p_hat
-    is then the same constant at i and j), so it is not applied."""
-    n = x.shape[0]
+    over the interaction list of radius r_e (in a full neighbourhood sum_j r_ij w/|r_ij|^2 = 0, so this is
+    eq 13 without p_hat).  ``p_hat`` is unused here; the CMPS stabiliser p_hat_i + p_hat_j as we read it
+    cancels the gradient of a linear field (p - p_hat is then the same constant at i and j), so it is not
+    applied."""
+    n = iptr.shape[0] - 1
     gx = np.zeros(n)
     gz = np.zeros(n)
     for i in nb.prange(n):
@@ -76,15 +76,15 @@ def gradient_antisymmetric(x, z, p, p_hat, kind, ptr, nbr, re, dim_over_n0):
             continue
         sx = 0.0
         sz = 0.0
-        for k in range(ptr[i], ptr[i + 1]):
-            j = nbr[k]
+        for k in range(iptr[i], iptr[i + 1]):
+            j = inbr[k]
             if kind[j] == DUMMY:
                 continue
-            dx = x[j] - x[i]
-            dz = z[j] - z[i]
-            r2 = dx * dx + dz * dz
-            wij = weight(np.sqrt(r2), re)
+            wij = iw[k]
             if wij > 0.0:
+                dx = x[j] - x[i]
+                dz = z[j] - z[i]
+                r2 = dx * dx + dz * dz
                 f = (p[i] + p[j]) / r2 * wij
                 sx += f * dx
                 sz += f * dz

@@ -17,13 +17,13 @@ from __future__ import annotations
 import numba as nb
 import numpy as np
 
-from .density import max_row, n_chunks, row_weights
 from .kinds import DUMMY, FLUID
 
 
 @nb.njit(cache=True, parallel=True)
-def gradient_corrected(x, z, p, p_hat, kind, ptr, nbr, re, dim_over_n0, stab, eig_floor):
-    """Corrected gradient, fluid i, non-dummy j with 0 < |r_ij| < r_e:
+def gradient_corrected(x, z, p, p_hat, kind, iptr, inbr, iw, dim_over_n0, stab, eig_floor):
+    """Corrected gradient, fluid i, non-dummy j with 0 < |r_ij| < r_e (the interaction list of radius r_e,
+    ``neighbours.interaction_list``: pairs j, weights w):
 
         [grad p]_i = (1/n0) C_i sum_j (p_j - p_i) r_ij / |r_ij|^2 w(|r_ij|)                 (consistent part)
                    + s (D/n0) sum_j (p_i - p_hat_i) r_ij / |r_ij|^2 w(|r_ij|)              (repulsion, eq 13's)
@@ -45,82 +45,75 @@ def gradient_corrected(x, z, p, p_hat, kind, ptr, nbr, re, dim_over_n0, stab, ei
     the floor by the moving paddle (cases/harbour.yaml, t = 5.6 s); without a floor, a near-degenerate
     neighbourhood (spray, a jet's tip at the wall) amplified the gradient without bound and a particle left
     through the far wall of cases/dam_break.yaml at t = 0.59 s."""
-    n = x.shape[0]
+    n = iptr.shape[0] - 1
     gx = np.zeros(n)
     gz = np.zeros(n)
-    re2 = re * re
     dim = 2.0
     n0 = dim / dim_over_n0
     fl = eig_floor / dim
-    nc = n_chunks(n)
-    width = max_row(ptr, n)
-    for c in nb.prange(nc):
-        w = np.empty(width)
-        for i in range(c * n // nc, (c + 1) * n // nc):
-            if kind[i] != FLUID:
+    for i in nb.prange(n):
+        if kind[i] != FLUID:
+            continue
+        sx = 0.0
+        sz = 0.0
+        ux = 0.0
+        uz = 0.0
+        mxx = 0.0
+        mxz = 0.0
+        mzz = 0.0
+        pm = p[i]
+        for k in range(iptr[i], iptr[i + 1]):
+            j = inbr[k]
+            if kind[j] == DUMMY:
                 continue
-            sx = 0.0
-            sz = 0.0
-            ux = 0.0
-            uz = 0.0
-            mxx = 0.0
-            mxz = 0.0
-            mzz = 0.0
-            pm = p[i]
-            row_weights(i, x, z, ptr, nbr, re, w)
-            p0 = ptr[i]
-            for k in range(ptr[i + 1] - p0):
-                j = nbr[p0 + k]
-                if kind[j] == DUMMY:
-                    continue
+            if p[j] < pm:
+                pm = p[j]
+            wij = iw[k]
+            if wij > 0.0:
                 dx = x[j] - x[i]
                 dz = z[j] - z[i]
                 r2 = dx * dx + dz * dz
-                if r2 < re2 and p[j] < pm:
-                    pm = p[j]
-                wij = w[k]
-                if wij > 0.0:
-                    a = wij / r2
-                    f = (p[j] - p[i]) * a
-                    sx += f * dx
-                    sz += f * dz
-                    ux += a * dx
-                    uz += a * dz
-                    mxx += a * dx * dx
-                    mxz += a * dx * dz
-                    mzz += a * dz * dz
-            mxx /= n0
-            mxz /= n0
-            mzz /= n0
-            # eigen-decomposition of the symmetric 2x2 M_i, eigenvalues floored at f/D
-            hm = 0.5 * (mxx + mzz)
-            hd = np.sqrt(0.25 * (mxx - mzz) ** 2 + mxz * mxz)
-            l1 = hm + hd
-            vx = 1.0
-            vz = 0.0
-            if hd > 1.0e-12 * hm:
-                ax_ = mxz
-                az_ = l1 - mxx
-                bx_ = l1 - mzz
-                bz_ = mxz
-                na = ax_ * ax_ + az_ * az_
-                nb_ = bx_ * bx_ + bz_ * bz_
-                if na >= nb_:
-                    vn = np.sqrt(na)
-                    vx = ax_ / vn
-                    vz = az_ / vn
-                else:
-                    vn = np.sqrt(nb_)
-                    vx = bx_ / vn
-                    vz = bz_ / vn
-            c1 = 1.0 / max(l1, fl)
-            c2 = 1.0 / max(hm - hd, fl)
-            cxx = c1 * vx * vx + c2 * vz * vz
-            cxz = (c1 - c2) * vx * vz
-            czz = c1 * vz * vz + c2 * vx * vx
-            if p_hat is not None:
-                pm = p_hat[i]
-            rep = stab * dim * (p[i] - pm)
-            gx[i] = (cxx * sx + cxz * sz + rep * ux) / n0
-            gz[i] = (cxz * sx + czz * sz + rep * uz) / n0
+                a = wij / r2
+                f = (p[j] - p[i]) * a
+                sx += f * dx
+                sz += f * dz
+                ux += a * dx
+                uz += a * dz
+                mxx += a * dx * dx
+                mxz += a * dx * dz
+                mzz += a * dz * dz
+        mxx /= n0
+        mxz /= n0
+        mzz /= n0
+        # eigen-decomposition of the symmetric 2x2 M_i, eigenvalues floored at f/D
+        hm = 0.5 * (mxx + mzz)
+        hd = np.sqrt(0.25 * (mxx - mzz) ** 2 + mxz * mxz)
+        l1 = hm + hd
+        vx = 1.0
+        vz = 0.0
+        if hd > 1.0e-12 * hm:
+            ax_ = mxz
+            az_ = l1 - mxx
+            bx_ = l1 - mzz
+            bz_ = mxz
+            na = ax_ * ax_ + az_ * az_
+            nb_ = bx_ * bx_ + bz_ * bz_
+            if na >= nb_:
+                vn = np.sqrt(na)
+                vx = ax_ / vn
+                vz = az_ / vn
+            else:
+                vn = np.sqrt(nb_)
+                vx = bx_ / vn
+                vz = bz_ / vn
+        c1 = 1.0 / max(l1, fl)
+        c2 = 1.0 / max(hm - hd, fl)
+        cxx = c1 * vx * vx + c2 * vz * vz
+        cxz = (c1 - c2) * vx * vz
+        czz = c1 * vz * vz + c2 * vx * vx
+        if p_hat is not None:
+            pm = p_hat[i]
+        rep = stab * dim * (p[i] - pm)
+        gx[i] = (cxx * sx + cxz * sz + rep * ux) / n0
+        gz[i] = (cxz * sx + czz * sz + rep * uz) / n0
     return gx, gz

@@ -19,7 +19,6 @@ from __future__ import annotations
 import numba as nb
 import numpy as np
 
-from .density import max_row, n_chunks, row_weights, weight
 
 
 @nb.njit(cache=True)
@@ -32,24 +31,24 @@ def free_surface(n_star, m, surface_threshold):
 
 
 @nb.njit(cache=True, parallel=True)
-def assemble(x, z, free, m, ptr, nbr, re, coef, diag_extra, free_diag):
+def assemble(free, m, iptr, inbr, iw, coef, diag_extra, free_diag):
     """CSR (indptr, indices, data) of the m x m matrix above for the m non-dummy particles (stored first,
-    dummies after, so j >= m means dummy).  ``coef`` = 2D/(n0 lambda) of the Laplacian radius,
+    dummies after, so j >= m means dummy), from the interaction list of the Laplacian radius
+    (``neighbours.interaction_list``: pairs j, weights w).  ``coef`` = 2D/(n0 lambda) of that radius,
     ``diag_extra`` = 1/(c^2 dt^2) (0 without weak compressibility).  A free-surface row is the identity
     scaled by ``free_diag`` with a zero source (p = 0), and no other row couples to it: the matrix keeps its
     size and symmetry, so a preconditioner can be reused over several steps.  Diagonal first in each row.
 
-    One pass over the pairs: row i is written to its slot of a buffer laid out like the neighbour list
-    (offset ptr[i] + i: room for the diagonal and every listed neighbour), then the rows are packed.  Rows are
+    One pass over the pairs: row i is written to its slot of a buffer laid out like the interaction list
+    (offset iptr[i] + i: room for the diagonal and every neighbour), then the rows are packed.  Rows are
     independent, so both run in parallel; the index arrays are int32 (what scipy and pyamg use anyway: no
     conversion copy, half the index traffic of every matrix-vector product)."""
-    re2 = re * re
-    size = np.int64(ptr[m]) + m
+    size = np.int64(iptr[m]) + m
     bidx = np.empty(size, np.int32)
     bdat = np.empty(size, np.float64)
     cnt = np.zeros(m + 1, np.int64)
     for i in nb.prange(m):
-        base = np.int64(ptr[i]) + i
+        base = np.int64(iptr[i]) + i
         bidx[base] = i
         if free[i]:
             bdat[base] = free_diag
@@ -57,16 +56,11 @@ def assemble(x, z, free, m, ptr, nbr, re, coef, diag_extra, free_diag):
             continue
         d = diag_extra
         q = base + 1
-        for k in range(ptr[i], ptr[i + 1]):
-            j = nbr[k]
+        for k in range(iptr[i], iptr[i + 1]):
+            j = inbr[k]
             if j >= m:
                 continue
-            dx = x[j] - x[i]
-            dz = z[j] - z[i]
-            r2 = dx * dx + dz * dz
-            if r2 >= re2:
-                continue
-            a = coef * weight(np.sqrt(r2), re)
+            a = coef * iw[k]
             d += a
             if not free[j]:
                 bidx[q] = j
@@ -82,7 +76,7 @@ def assemble(x, z, free, m, ptr, nbr, re, coef, diag_extra, free_diag):
     indices = np.empty(cnt[m], np.int32)
     data = np.empty(cnt[m], np.float64)
     for i in nb.prange(m):
-        base = np.int64(ptr[i]) + i
+        base = np.int64(iptr[i]) + i
         q = cnt[i]
         for k in range(cnt[i + 1] - q):
             indices[q + k] = bidx[base + k]
@@ -91,8 +85,9 @@ def assemble(x, z, free, m, ptr, nbr, re, coef, diag_extra, free_diag):
 
 
 @nb.njit(cache=True, parallel=True)
-def density_divergence(x, z, vx, vz, ptr, nbr, re, dim_over_n0):
-    """One pass over the pairs for the two fields the mixed source needs at r*:
+def density_divergence(x, z, vx, vz, iptr, inbr, iw, dim_over_n0):
+    """One pass over the interacting pairs (``neighbours.interaction_list`` of radius r_e: pairs j, weights w)
+    for the two fields the mixed source needs at the pressure stage's positions:
 
         n_i = sum_j w(|r_ij|)                                                  (seed eq 16)
         <div v>_i = (D/n0) sum_j (v_j - v_i).r_ij / |r_ij|^2 w(|r_ij|)         (MPS divergence model,
@@ -100,28 +95,22 @@ def density_divergence(x, z, vx, vz, ptr, nbr, re, dim_over_n0):
 
     over all neighbours (walls and dummies carry the wall velocity).  n_i is summed exactly as
     :func:`mps.kernels.density.number_density` sums it (same terms, same order: the same bits)."""
-    n = x.shape[0]
+    n = iptr.shape[0] - 1
     dens = np.zeros(n)
     out = np.zeros(n)
-    nc = n_chunks(n)
-    width = max_row(ptr, n)
-    for c in nb.prange(nc):
-        w = np.empty(width)
-        for i in range(c * n // nc, (c + 1) * n // nc):
-            row_weights(i, x, z, ptr, nbr, re, w)
-            sn = 0.0
-            s = 0.0
-            a = ptr[i]
-            for k in range(ptr[i + 1] - a):
-                wij = w[k]
-                sn += wij
-                if wij > 0.0:
-                    j = nbr[a + k]
-                    dx = x[j] - x[i]
-                    dz = z[j] - z[i]
-                    s += ((vx[j] - vx[i]) * dx + (vz[j] - vz[i]) * dz) / (dx * dx + dz * dz) * wij
-            dens[i] = sn
-            out[i] = dim_over_n0 * s
+    for i in nb.prange(n):
+        sn = 0.0
+        s = 0.0
+        for k in range(iptr[i], iptr[i + 1]):
+            wij = iw[k]
+            sn += wij
+            if wij > 0.0:
+                j = inbr[k]
+                dx = x[j] - x[i]
+                dz = z[j] - z[i]
+                s += ((vx[j] - vx[i]) * dx + (vz[j] - vz[i]) * dz) / (dx * dx + dz * dz) * wij
+        dens[i] = sn
+        out[i] = dim_over_n0 * s
     return dens, out
 
 

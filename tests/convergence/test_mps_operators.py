@@ -45,14 +45,17 @@ def _lattice(n, jitter, seed=0):
     return x, z, d0
 
 
-def _neighbours(x, z, r):
+def _neighbours(x, z, re):
+    """The interaction list (iptr, inbr, iw) of radius re, from a neighbour list of radius 1.0001 re."""
+    r = 1.0001 * re
     x0, z0 = x.min() - r, z.min() - r
     ncx = int(np.ceil((x.max() + r - x0) / r))
     ncz = int(np.ceil((z.max() + r - z0) / r))
     cell = kn.cell_index(x, z, x0, z0, r, ncx, ncz)
     order, start = kn.counting_sort(cell, ncx * ncz)
-    ptr, nbr, _ = kn.build_list(x, z, cell, order, start, ncx, ncz, r, 128, len(x), r)  # 128 slots (overflow is handled)
-    return ptr, nbr
+    # 128 slots (overflow is handled); build_list fills the interaction list of radius re in the same pass
+    _, _, _, iptr, inbr, iw = kn.build_list(x, z, cell, order, start, ncx, ncz, r, 128, len(x), re)
+    return iptr, inbr, iw
 
 
 FIELDS = {
@@ -71,13 +74,13 @@ def _errors(n, jitter, field, re_over_d0=RE):
     the box edges: the middle 0.4 x 0.4 of the unit box).  A zero exact Laplacian is scored absolutely."""
     x, z, d0 = _lattice(n, jitter)
     re = re_over_d0 * d0
-    ptr, nbr = _neighbours(x, z, 1.0001 * re)
+    il = _neighbours(x, z, re)
     n0, lam = kd.lattice_constants(re_over_d0, 2)
     kind = np.full(x.size, FLUID, np.int64)
     f, fx, fz, lap = FIELDS[field]
     p = f(x, z)
-    gx, gz = kg.gradient_standard(x, z, p, p.copy(), kind, ptr, nbr, re, 2.0 / n0)
-    lu, _ = kv.laplacian_vector(x, z, p, np.zeros_like(p), kind, ptr, nbr, re, 4.0 / (n0 * lam * d0**2))
+    gx, gz = kg.gradient_standard(x, z, p, p.copy(), kind, *il, 2.0 / n0)
+    lu, _ = kv.laplacian_vector(p, np.zeros_like(p), kind, *il, 4.0 / (n0 * lam * d0**2))
     inner = (x > 0.3) & (x < 0.7) & (z > 0.3) & (z < 0.7)
     ex, ez, el = fx(x, z)[inner], fz(x, z)[inner], lap(x, z)[inner]
     eg = np.sqrt(np.mean((gx[inner] - ex) ** 2 + (gz[inner] - ez) ** 2) / np.mean(ex**2 + ez**2))
@@ -95,8 +98,8 @@ def _rates(errs):
 def test_number_density_of_perfect_lattice_is_n0(re_over_d0):
     for n in SIZES:
         x, z, d0 = _lattice(n, 0.0)
-        ptr, nbr = _neighbours(x, z, 1.0001 * re_over_d0 * d0)
-        nd = kd.number_density(x, z, ptr, nbr, re_over_d0 * d0)
+        iptr, _, iw = _neighbours(x, z, re_over_d0 * d0)
+        nd = kd.number_density(iptr, iw)
         n0, _ = kd.lattice_constants(re_over_d0, 2)
         inner = (x > 0.3) & (x < 0.7) & (z > 0.3) & (z < 0.7)
         assert inner.sum() > 10

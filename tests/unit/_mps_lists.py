@@ -15,4 +15,11 @@ def neighbour_lists(x, z, r_list, re, width, n_rows=None):
     cell = kn.cell_index(x, z, x0, z0, r_list, ncx, ncz)
     order, start = kn.counting_sort(cell, ncx * ncz)
     rows = x.shape[0] if n_rows is None else n_rows
-    return kn.build_list(x, z, cell, order, start, ncx, ncz, r_list, width, rows, re)
+    return kn.build_list(x, z, cell, order, start, ncx, ncz, r_list, width, rows, re)[:3]
+
+
+def interactions(x, z, r_list, re, width):
+    """(ptr, nbr, iptr, inbr, iw): the neighbour list of :func:`neighbour_lists` and its interaction list of
+    radius ``re`` (pairs within r_e with their weights, what the pressure-stage kernels take)."""
+    ptr, nbr, _ = neighbour_lists(x, z, r_list, re, width)
+    return (ptr, nbr) + kn.interaction_list(x, z, ptr, nbr, re)

@@ -10,7 +10,7 @@ from mps.kernels import neighbours as kn
 from mps.kernels import ppe as kp
 from mps.kernels import reference as ref
 from mps.kernels import viscosity as kv
-from mps.kernels.density import number_density
+from mps.kernels.density import number_density, weight
 from mps.kernels.kinds import DUMMY, FLUID, WALL
 
 RE = 2.1
@@ -35,8 +35,12 @@ def cloud():
     ncz = int((z.max() - z0) / h) + 2
     cell = kn.cell_index(x, z, x0, z0, h, ncx, ncz)
     order, start = kn.counting_sort(cell, ncx * ncz)
-    ptr, nbr, dens = kn.build_list(x, z, cell, order, start, ncx, ncz, h, 64, n, RE)
-    return dict(x=x, z=z, kind=kind, ptr=ptr, nbr=nbr, dens=dens, h=h, vx=rng.normal(size=n), vz=rng.normal(size=n),
+    ptr, nbr, dens, *inter = kn.build_list(x, z, cell, order, start, ncx, ncz, h, 64, n, RE)
+    # interaction lists (pairs within r_e, with weights) of the density radius RE (filled by build_list) and of
+    # the Laplacian radius RL
+    ire, irl = tuple(inter), kn.interaction_list(x, z, ptr, nbr, RL)
+    return dict(x=x, z=z, kind=kind, ptr=ptr, nbr=nbr, dens=dens, ire=ire, irl=irl, h=h, vx=rng.normal(size=n),
+                vz=rng.normal(size=n),
                 cell=cell, order=order, start=start, ncx=ncx, ncz=ncz,
                 p=rng.uniform(0, 10, n), m=int((kind != DUMMY).sum()))
 
@@ -46,16 +50,18 @@ def test_neighbour_list_overflow_path_gives_the_same_list(cloud):
     c = cloud
     counts = np.diff(c["ptr"].astype(np.int64))
     assert counts.max() <= 64 and counts.max() > 8  # the fixture used the one-pass path
-    ptr, nbr, dens = kn.build_list(c["x"], c["z"], c["cell"], c["order"], c["start"], c["ncx"], c["ncz"], c["h"], 8,
-                                   len(c["x"]), RE)
+    ptr, nbr, dens, *inter = kn.build_list(c["x"], c["z"], c["cell"], c["order"], c["start"], c["ncx"], c["ncz"],
+                                           c["h"], 8, len(c["x"]), RE)
     assert np.array_equal(ptr, c["ptr"]) and np.array_equal(nbr, c["nbr"]) and np.array_equal(dens, c["dens"])
+    assert all(np.array_equal(a, b) for a, b in zip(inter, c["ire"]))
 
 
 def test_neighbour_list_rows_beyond_n_rows_are_empty(cloud):
     c = cloud
     k = len(c["x"]) // 2
-    ptr, nbr, dens = kn.build_list(c["x"], c["z"], c["cell"], c["order"], c["start"], c["ncx"], c["ncz"], c["h"],
-                                   64, k, RE)
+    ptr, nbr, dens, iptr, _, _ = kn.build_list(c["x"], c["z"], c["cell"], c["order"], c["start"], c["ncx"],
+                                               c["ncz"], c["h"], 64, k, RE)
+    assert np.array_equal(iptr[: k + 1], c["ire"][0][: k + 1]) and np.all(iptr[k:] == iptr[k])
     assert np.array_equal(ptr[: k + 1], c["ptr"][: k + 1]) and np.all(ptr[k:] == ptr[k])
     assert np.array_equal(nbr, c["nbr"][: c["ptr"][k]])
     assert np.array_equal(dens[:k], c["dens"][:k]) and np.all(dens[k:] == 0.0)
@@ -71,7 +77,8 @@ def test_neighbour_list_with_half_cells_and_reach_2(cloud):
     ncz = int((c["z"].max() - z0) / h) + 2
     cell = kn.cell_index(c["x"], c["z"], x0, z0, h, ncx, ncz)
     order, start = kn.counting_sort(cell, ncx * ncz)
-    ptr, nbr, dens = kn.build_list(c["x"], c["z"], cell, order, start, ncx, ncz, c["h"], 64, len(c["x"]), RE, 2)
+    ptr, nbr, dens, _, _, _ = kn.build_list(c["x"], c["z"], cell, order, start, ncx, ncz, c["h"], 64, len(c["x"]),
+                                            RE, 2)
     assert np.array_equal(ptr, c["ptr"])
     for i in range(len(c["x"])):
         assert set(nbr[ptr[i]:ptr[i + 1]]) == set(c["nbr"][c["ptr"][i]:c["ptr"][i + 1]])
@@ -89,9 +96,31 @@ def test_neighbour_list_equals_all_pairs(cloud):
         assert set(c["nbr"][c["ptr"][i]:c["ptr"][i + 1]]) == sets[i]
 
 
+@pytest.mark.parametrize("radius", ["ire", "irl"])
+def test_interaction_list_equals_all_pairs_within_re(cloud, radius):
+    """Pairs with |r_ij| < r_e in the neighbour list's order, weights re/r - 1 (the twin's), exactly the
+    weights of density.weight (the same bits as the kernels computed them pair by pair before)."""
+    c = cloud
+    re = RE if radius == "ire" else RL
+    iptr, inbr, iw = c[radius]
+    _, _, r, w = ref._pairs(c["x"], c["z"], re)
+    for i in range(len(c["x"])):
+        listed = c["nbr"][c["ptr"][i]:c["ptr"][i + 1]]
+        want = listed[r[i, listed] < re]
+        got = inbr[iptr[i]:iptr[i + 1]]
+        assert np.array_equal(got, want)
+        np.testing.assert_allclose(iw[iptr[i]:iptr[i + 1]], w[i, got], rtol=1e-12, atol=1e-14)
+        dx, dz = c["x"][got] - c["x"][i], c["z"][got] - c["z"][i]  # the kernels' distance, not np.hypot's
+        assert np.array_equal(iw[iptr[i]:iptr[i + 1]], [weight(d, re) for d in np.sqrt(dx * dx + dz * dz)])
+    # build_list filled the density radius's in its own pass: the same arrays as from the packed list
+    if radius == "ire":
+        again = kn.interaction_list(c["x"], c["z"], c["ptr"], c["nbr"], RE)
+        assert all(np.array_equal(a, b) for a, b in zip(again, c["ire"]))
+
+
 def test_number_density(cloud):
     c = cloud
-    n = number_density(c["x"], c["z"], c["ptr"], c["nbr"], RE)
+    n = number_density(c["ire"][0], c["ire"][2])
     np.testing.assert_allclose(n, ref.number_density(c["x"], c["z"], RE), rtol=1e-12)
     # the density summed while the list is built: the same sum in the same order, the same bits
     assert np.array_equal(c["dens"], n)
@@ -99,26 +128,26 @@ def test_number_density(cloud):
 
 def test_laplacian(cloud):
     c = cloud
-    got = kv.laplacian_vector(c["x"], c["z"], c["vx"], c["vz"], c["kind"], c["ptr"], c["nbr"], RL, 0.7)
+    got = kv.laplacian_vector(c["vx"], c["vz"], c["kind"], *c["irl"], 0.7)
     want = ref.laplacian_vector(c["x"], c["z"], c["vx"], c["vz"], c["kind"], RL, 0.7)
     np.testing.assert_allclose(got, want, rtol=1e-11, atol=1e-12)
 
 
 def test_density_and_divergence(cloud):
     c = cloud
-    dens, got = kp.density_divergence(c["x"], c["z"], c["vx"], c["vz"], c["ptr"], c["nbr"], RE, 0.3)
+    dens, got = kp.density_divergence(c["x"], c["z"], c["vx"], c["vz"], *c["ire"], 0.3)
     np.testing.assert_allclose(got, ref.divergence(c["x"], c["z"], c["vx"], c["vz"], RE, 0.3),
                                rtol=1e-11, atol=1e-12)
-    assert np.array_equal(dens, number_density(c["x"], c["z"], c["ptr"], c["nbr"], RE))  # same bits
+    assert np.array_equal(dens, c["dens"])  # same bits
 
 
 def test_ppe_matrix(cloud):
     c = cloud
     m = c["m"]
-    n = number_density(c["x"], c["z"], c["ptr"], c["nbr"], RE)
+    n = c["dens"]
     free = kp.free_surface(n, m, 0.97 * np.median(n))
     assert free.any() and (~free).any()
-    indptr, indices, data = kp.assemble(c["x"], c["z"], free, m, c["ptr"], c["nbr"], RL, 0.7, 0.25, 3.0)
+    indptr, indices, data = kp.assemble(free, m, *c["irl"], 0.7, 0.25, 3.0)
     A = sp.csr_matrix((data, indices, indptr), shape=(m, m)).toarray()
     np.testing.assert_allclose(A, ref.ppe_matrix(c["x"], c["z"], free, m, RL, 0.7, 0.25, 3.0),
                                rtol=1e-12, atol=1e-12)
@@ -128,9 +157,9 @@ def test_ppe_matrix(cloud):
 @pytest.mark.parametrize("name", ["gradient_standard", "gradient_antisymmetric"])
 def test_gradients(cloud, name):
     c = cloud
-    ph = kg.pressure_min(c["x"], c["z"], c["p"], c["kind"], c["ptr"], c["nbr"], RE)
+    ph = kg.pressure_min(c["p"], c["kind"], *c["ire"][:2])
     np.testing.assert_allclose(ph, ref.pressure_min(c["x"], c["z"], c["p"], c["kind"], RE))
-    got = getattr(kg, name)(c["x"], c["z"], c["p"], ph, c["kind"], c["ptr"], c["nbr"], RE, 0.4)
+    got = getattr(kg, name)(c["x"], c["z"], c["p"], ph, c["kind"], *c["ire"], 0.4)
     want = getattr(ref, name)(c["x"], c["z"], c["p"], ph, c["kind"], RE, 0.4)
     np.testing.assert_allclose(got, want, rtol=1e-11, atol=1e-11)
 
@@ -139,7 +168,7 @@ def test_antisymmetric_gradient_conserves_momentum(cloud):
     """Pair forces cancel: sum over fluid of grad p is zero when every particle is fluid."""
     c = cloud
     kind = np.full_like(c["kind"], FLUID)
-    gx, gz = kg.gradient_antisymmetric(c["x"], c["z"], c["p"], c["p"], kind, c["ptr"], c["nbr"], RE, 1.0)
+    gx, gz = kg.gradient_antisymmetric(c["x"], c["z"], c["p"], c["p"], kind, *c["ire"], 1.0)
     assert abs(gx.sum()) < 1e-9 * np.abs(gx).sum() and abs(gz.sum()) < 1e-9 * np.abs(gz).sum()
 
 
