@@ -257,12 +257,10 @@ class MPSModel:
         cell = kn.cell_index(P.x, P.z, self.gx0, self.gz0, self.cell_size, self.ncx, self.ncz)
         order, start = kn.counting_sort(cell, self.ncx * self.ncz)
         # n_list: the number density at these positions (r_e of eq 16), summed while the list is built
-        self.ptr, self.nbr, self.n_list, *pairs = kn.build_list(P.x, P.z, cell, order, start, self.ncx, self.ncz,
-                                                                self.r_list, self.list_width, self.n_active,
-                                                                self.re_n, CELL_REACH)
-        self.pairs_n = tuple(pairs)
-        self.pairs_l = self.pairs_n if self.re_l == self.re_n else \
-            kn.interaction_list(P.x, P.z, self.ptr, self.nbr, self.re_l)
+        self.ptr, self.nbr, self.n_list = kn.build_list(P.x, P.z, cell, order, start, self.ncx, self.ncz,
+                                                        self.r_list, self.list_width, self.n_active, self.re_n,
+                                                        CELL_REACH)
+        self.pairs_n, self.pairs_l = self._interactions()
         return cell
 
     def _interactions(self):

@@ -49,18 +49,15 @@ def counting_sort(cell, ncell):
 
 
 @nb.njit(cache=True, inline="always")
-def _scan(i, x, z, cell, order, cell_start, ncx, ncz, r2, out, base, cap, re, reach, iout, iwout, icap):
+def _scan(i, x, z, cell, order, cell_start, ncx, ncz, r2, out, base, cap, re, reach):
     """Neighbours of particle i (the (2 reach + 1)^2 cells around its own, row by row, each row's cells in x
-    order): the first ``cap`` go to out[base:], all are counted; returns (count, n_i, interacting) with
-    n_i = sum_j w(|r_ij|, re) over them in list order (seed eq 16).  The first ``icap`` of those closer than
-    ``re`` go to iout[base:] with their weights in iwout[base:] (see :func:`interaction_list`)."""
+    order): the first ``cap`` go to out[base:], all are counted; returns (count, n_i) with
+    n_i = sum_j w(|r_ij|, re) over them in list order (seed eq 16)."""
     s = 0.0
     c = cell[i]
     cx = c % ncx
     cz = c // ncx
     k = 0
-    ki = 0
-    re2 = re * re
     xi = x[i]
     zi = z[i]
     x_lo = max(cx - reach, 0)
@@ -81,14 +78,58 @@ def _scan(i, x, z, cell, order, cell_start, ncx, ncz, r2, out, base, cap, re, re
                 if k < cap:
                     out[base + k] = j
                 k += 1
-                w = weight(np.sqrt(d2), re)
-                s += w
-                if d2 < re2:
-                    if ki < icap:
-                        iout[base + ki] = j
-                        iwout[base + ki] = w
-                    ki += 1
-    return k, s, ki
+                s += weight(np.sqrt(d2), re)
+    return k, s
+
+
+@nb.njit(cache=True, parallel=True)
+def build_list(x, z, cell, order, cell_start, ncx, ncz, r_list, width, n_rows, re, reach=1):
+    """CSR neighbour list: j in nbr[ptr[i]:ptr[i+1]] iff j != i and |r_j - r_i| < r_list, for the first
+    ``n_rows`` particles, and their number density n_i = sum_j w(|r_ij|) for radius ``re`` <= r_list (seed
+    eq 16; the same sum in the same order as :func:`mps.kernels.density.number_density` over this list, so
+    the same bits, without a second pass over the pairs).  The other particles get empty rows and n_i = 0 (the
+    model passes the non-dummy count: dummy particles are neighbours, but nothing is ever computed *for*
+    them, and they are ~40 % of the particles of a tank with three dummy layers).
+
+    The cells (of ``cell``) must be at least r_list / ``reach`` wide: the scan covers ``reach`` cells on each
+    side.  The model uses reach 2 (cells of r_list / 2: the 5 x 5 cells cover 81 d0^2 of candidates against
+    the 3 x 3 larger cells' 117; 0.01 m dam break, one thread: 7.0 ms against 9.8 ms per list).
+    ``order``/``cell_start`` come from :func:`counting_sort` of ``cell``; the particle arrays themselves are
+    re-sorted by cell only now and then (memory locality), so the list is valid for any order.
+
+    One distance pass: each particle's neighbours go to a row of ``width`` slots (a bound on the count, e.g.
+    1.6x the lattice count), then the rows are packed.  If a row overflows (a strongly compressed spot), a
+    second pass fills the packed list directly.  Either way the list is the same, in the same order.
+
+    ``ptr`` and ``nbr`` are uint32: numba adds a negative-index wrap-around test to every access through a
+    signed index and skips it for unsigned ones, which made the pair loops of every kernel ~2x slower (measured
+    on a sparse matrix-vector product of the d0 = 0.01 m dam break: 0.69 ms signed, 0.33 ms unsigned).
+    """
+    n = x.shape[0]
+    r2 = r_list * r_list
+    buf = np.empty(n_rows * width, np.uint32)
+    cnt = np.zeros(n + 1, np.int64)
+    dens = np.zeros(n)
+    for i in nb.prange(n_rows):
+        cnt[i + 1], dens[i] = _scan(i, x, z, cell, order, cell_start, ncx, ncz, r2, buf, i * width, width, re, reach)
+    over = False
+    for i in range(n):
+        if cnt[i + 1] > width:
+            over = True
+        cnt[i + 1] += cnt[i]
+    if cnt[n] >= 2**32:
+        raise ValueError("neighbour list too long for uint32 indices")
+    ptr = cnt.astype(np.uint32)
+    nbr = np.empty(cnt[n], np.uint32)
+    if over:
+        for i in nb.prange(n_rows):
+            _scan(i, x, z, cell, order, cell_start, ncx, ncz, r2, nbr, cnt[i], cnt[i + 1] - cnt[i], re, reach)
+    else:
+        for i in nb.prange(n_rows):
+            b = i * width
+            for k in range(cnt[i + 1] - cnt[i]):
+                nbr[cnt[i] + k] = buf[b + k]
+    return ptr, nbr, dens
 
 
 @nb.njit(cache=True, parallel=True)
@@ -107,8 +148,8 @@ def interaction_list(x, z, ptr, nbr, re):
     272 582 listed pairs interact; corrected gradient 5.7 -> 2.5 ms, viscosity 3.3 -> 1.2 ms on the sub-list
     before w was stored; the kernels had computed each row's weights into a buffer, vectorised, since
     2026-12-18).  Valid while the particles stay where they were when it was built (the model builds
-    it again after a move).  :func:`build_list` fills the one of the density radius in its own pass; this
-    function serves a second radius, positions moved within the skin, and the list's overflow path."""
+    it again after a move).  (Filling it inside :func:`build_list`'s distance pass was tried, same day: 8.0 ms
+    against 5.0 + 2.7 ms for the list and this pass, one thread -- not kept.)"""
     n = ptr.shape[0] - 1
     re2 = re * re
     size = np.int64(ptr[n])
@@ -142,72 +183,6 @@ def interaction_list(x, z, ptr, nbr, re):
             inbr[q + k] = bidx[p0 + k]
             iw[q + k] = bw[p0 + k]
     return iptr, inbr, iw
-
-
-@nb.njit(cache=True, parallel=True)
-def build_list(x, z, cell, order, cell_start, ncx, ncz, r_list, width, n_rows, re, reach=1):
-    """CSR neighbour list: j in nbr[ptr[i]:ptr[i+1]] iff j != i and |r_j - r_i| < r_list, for the first
-    ``n_rows`` particles, their number density n_i = sum_j w(|r_ij|) for radius ``re`` <= r_list (seed eq 16;
-    the same sum in the same order as :func:`mps.kernels.density.number_density`, so the same bits, without a
-    second pass over the pairs), and the interaction list of radius ``re`` (iptr, inbr, iw: the same arrays as
-    :func:`interaction_list` of this list gives, filled in the same pass).  Returns (ptr, nbr, n, iptr, inbr,
-    iw).  The other particles get empty rows and n_i = 0 (the
-    model passes the non-dummy count: dummy particles are neighbours, but nothing is ever computed *for*
-    them, and they are ~40 % of the particles of a tank with three dummy layers).
-
-    The cells (of ``cell``) must be at least r_list / ``reach`` wide: the scan covers ``reach`` cells on each
-    side.  The model uses reach 2 (cells of r_list / 2: the 5 x 5 cells cover 81 d0^2 of candidates against
-    the 3 x 3 larger cells' 117; 0.01 m dam break, one thread: 7.0 ms against 9.8 ms per list).
-    ``order``/``cell_start`` come from :func:`counting_sort` of ``cell``; the particle arrays themselves are
-    re-sorted by cell only now and then (memory locality), so the list is valid for any order.
-
-    One distance pass: each particle's neighbours go to a row of ``width`` slots (a bound on the count, e.g.
-    1.6x the lattice count), then the rows are packed.  If a row overflows (a strongly compressed spot), a
-    second pass fills the packed list directly, and the interaction list is taken from it by
-    :func:`interaction_list`.  Either way the lists are the same, in the same order.
-
-    ``ptr`` and ``nbr`` are uint32: numba adds a negative-index wrap-around test to every access through a
-    signed index and skips it for unsigned ones, which made the pair loops of every kernel ~2x slower (measured
-    on a sparse matrix-vector product of the d0 = 0.01 m dam break: 0.69 ms signed, 0.33 ms unsigned).
-    """
-    n = x.shape[0]
-    r2 = r_list * r_list
-    buf = np.empty(n_rows * width, np.uint32)
-    ibuf = np.empty(n_rows * width, np.uint32)
-    iwbuf = np.empty(n_rows * width, np.float64)
-    cnt = np.zeros(n + 1, np.int64)
-    icnt = np.zeros(n + 1, np.int64)
-    dens = np.zeros(n)
-    for i in nb.prange(n_rows):
-        cnt[i + 1], dens[i], icnt[i + 1] = _scan(i, x, z, cell, order, cell_start, ncx, ncz, r2, buf, i * width,
-                                                 width, re, reach, ibuf, iwbuf, width)
-    over = False
-    for i in range(n):
-        if cnt[i + 1] > width:
-            over = True
-        cnt[i + 1] += cnt[i]
-        icnt[i + 1] += icnt[i]
-    if cnt[n] >= 2**32:
-        raise ValueError("neighbour list too long for uint32 indices")
-    ptr = cnt.astype(np.uint32)
-    nbr = np.empty(cnt[n], np.uint32)
-    if over:
-        for i in nb.prange(n_rows):
-            _scan(i, x, z, cell, order, cell_start, ncx, ncz, r2, nbr, cnt[i], cnt[i + 1] - cnt[i], re, reach,
-                  ibuf, iwbuf, 0)
-        iptr, inbr, iw = interaction_list(x, z, ptr, nbr, re)
-        return ptr, nbr, dens, iptr, inbr, iw
-    iptr = icnt.astype(np.uint32)
-    inbr = np.empty(icnt[n], np.uint32)
-    iw = np.empty(icnt[n], np.float64)
-    for i in nb.prange(n_rows):
-        b = i * width
-        for k in range(cnt[i + 1] - cnt[i]):
-            nbr[cnt[i] + k] = buf[b + k]
-        for k in range(icnt[i + 1] - icnt[i]):
-            inbr[icnt[i] + k] = ibuf[b + k]
-            iw[icnt[i] + k] = iwbuf[b + k]
-    return ptr, nbr, dens, iptr, inbr, iw
 
 
 def list_width(r_list_over_d0: float, dim: int = 2) -> int:

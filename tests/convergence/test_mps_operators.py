@@ -53,9 +53,8 @@ def _neighbours(x, z, re):
     ncz = int(np.ceil((z.max() + r - z0) / r))
     cell = kn.cell_index(x, z, x0, z0, r, ncx, ncz)
     order, start = kn.counting_sort(cell, ncx * ncz)
-    # 128 slots (overflow is handled); build_list fills the interaction list of radius re in the same pass
-    _, _, _, iptr, inbr, iw = kn.build_list(x, z, cell, order, start, ncx, ncz, r, 128, len(x), re)
-    return iptr, inbr, iw
+    ptr, nbr, _ = kn.build_list(x, z, cell, order, start, ncx, ncz, r, 128, len(x), re)  # 128 slots (overflow is handled)
+    return kn.interaction_list(x, z, ptr, nbr, re)
 
 
 FIELDS = {

@@ -35,10 +35,9 @@ def cloud():
     ncz = int((z.max() - z0) / h) + 2
     cell = kn.cell_index(x, z, x0, z0, h, ncx, ncz)
     order, start = kn.counting_sort(cell, ncx * ncz)
-    ptr, nbr, dens, *inter = kn.build_list(x, z, cell, order, start, ncx, ncz, h, 64, n, RE)
-    # interaction lists (pairs within r_e, with weights) of the density radius RE (filled by build_list) and of
-    # the Laplacian radius RL
-    ire, irl = tuple(inter), kn.interaction_list(x, z, ptr, nbr, RL)
+    ptr, nbr, dens = kn.build_list(x, z, cell, order, start, ncx, ncz, h, 64, n, RE)
+    # interaction lists (pairs within r_e, with weights) of the density radius RE and the Laplacian radius RL
+    ire, irl = kn.interaction_list(x, z, ptr, nbr, RE), kn.interaction_list(x, z, ptr, nbr, RL)
     return dict(x=x, z=z, kind=kind, ptr=ptr, nbr=nbr, dens=dens, ire=ire, irl=irl, h=h, vx=rng.normal(size=n),
                 vz=rng.normal(size=n),
                 cell=cell, order=order, start=start, ncx=ncx, ncz=ncz,
@@ -50,18 +49,16 @@ def test_neighbour_list_overflow_path_gives_the_same_list(cloud):
     c = cloud
     counts = np.diff(c["ptr"].astype(np.int64))
     assert counts.max() <= 64 and counts.max() > 8  # the fixture used the one-pass path
-    ptr, nbr, dens, *inter = kn.build_list(c["x"], c["z"], c["cell"], c["order"], c["start"], c["ncx"], c["ncz"],
-                                           c["h"], 8, len(c["x"]), RE)
+    ptr, nbr, dens = kn.build_list(c["x"], c["z"], c["cell"], c["order"], c["start"], c["ncx"], c["ncz"], c["h"], 8,
+                                   len(c["x"]), RE)
     assert np.array_equal(ptr, c["ptr"]) and np.array_equal(nbr, c["nbr"]) and np.array_equal(dens, c["dens"])
-    assert all(np.array_equal(a, b) for a, b in zip(inter, c["ire"]))
 
 
 def test_neighbour_list_rows_beyond_n_rows_are_empty(cloud):
     c = cloud
     k = len(c["x"]) // 2
-    ptr, nbr, dens, iptr, _, _ = kn.build_list(c["x"], c["z"], c["cell"], c["order"], c["start"], c["ncx"],
-                                               c["ncz"], c["h"], 64, k, RE)
-    assert np.array_equal(iptr[: k + 1], c["ire"][0][: k + 1]) and np.all(iptr[k:] == iptr[k])
+    ptr, nbr, dens = kn.build_list(c["x"], c["z"], c["cell"], c["order"], c["start"], c["ncx"], c["ncz"], c["h"],
+                                   64, k, RE)
     assert np.array_equal(ptr[: k + 1], c["ptr"][: k + 1]) and np.all(ptr[k:] == ptr[k])
     assert np.array_equal(nbr, c["nbr"][: c["ptr"][k]])
     assert np.array_equal(dens[:k], c["dens"][:k]) and np.all(dens[k:] == 0.0)
@@ -77,8 +74,7 @@ def test_neighbour_list_with_half_cells_and_reach_2(cloud):
     ncz = int((c["z"].max() - z0) / h) + 2
     cell = kn.cell_index(c["x"], c["z"], x0, z0, h, ncx, ncz)
     order, start = kn.counting_sort(cell, ncx * ncz)
-    ptr, nbr, dens, _, _, _ = kn.build_list(c["x"], c["z"], cell, order, start, ncx, ncz, c["h"], 64, len(c["x"]),
-                                            RE, 2)
+    ptr, nbr, dens = kn.build_list(c["x"], c["z"], cell, order, start, ncx, ncz, c["h"], 64, len(c["x"]), RE, 2)
     assert np.array_equal(ptr, c["ptr"])
     for i in range(len(c["x"])):
         assert set(nbr[ptr[i]:ptr[i + 1]]) == set(c["nbr"][c["ptr"][i]:c["ptr"][i + 1]])
@@ -112,10 +108,6 @@ def test_interaction_list_equals_all_pairs_within_re(cloud, radius):
         np.testing.assert_allclose(iw[iptr[i]:iptr[i + 1]], w[i, got], rtol=1e-12, atol=1e-14)
         dx, dz = c["x"][got] - c["x"][i], c["z"][got] - c["z"][i]  # the kernels' distance, not np.hypot's
         assert np.array_equal(iw[iptr[i]:iptr[i + 1]], [weight(d, re) for d in np.sqrt(dx * dx + dz * dz)])
-    # build_list filled the density radius's in its own pass: the same arrays as from the packed list
-    if radius == "ire":
-        again = kn.interaction_list(c["x"], c["z"], c["ptr"], c["nbr"], RE)
-        assert all(np.array_equal(a, b) for a, b in zip(again, c["ire"]))
 
 
 def test_number_density(cloud):
