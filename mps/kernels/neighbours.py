@@ -149,39 +149,41 @@ def interaction_list(x, z, ptr, nbr, re):
     before w was stored; the kernels had computed each row's weights into a buffer, vectorised, since
     2026-12-18).  Valid while the particles stay where they were when it was built (the model builds
     it again after a move).  (Filling it inside :func:`build_list`'s distance pass was tried, same day: 8.0 ms
-    against 5.0 + 2.7 ms for the list and this pass, one thread -- not kept.)"""
+    against 5.0 + 2.7 ms for the list and this pass, one thread -- not kept.)  Two passes (count, then fill the
+    packed rows) rather than one into a buffer laid out like the list and a packing copy: on the 0.01 m dam break
+    (t = 0.01 s) 7.0 against 16.5 ms with two threads, 10.4 against 19.7 with one -- the buffer's fresh pages
+    every step cost more than computing the distances twice."""
     n = ptr.shape[0] - 1
     re2 = re * re
-    size = np.int64(ptr[n])
-    bidx = np.empty(size, np.uint32)
-    bw = np.empty(size, np.float64)
     cnt = np.zeros(n + 1, np.int64)
-    for i in nb.prange(n):
-        p0 = np.int64(ptr[i])
-        q = p0
+    for i in nb.prange(n):  # count (no square roots) ...
         xi = x[i]
         zi = z[i]
-        for k in range(p0, np.int64(ptr[i + 1])):
+        c = 0
+        for k in range(ptr[i], ptr[i + 1]):
             j = nbr[k]
             dx = x[j] - xi
             dz = z[j] - zi
-            r2 = dx * dx + dz * dz
-            if r2 < re2:
-                bidx[q] = j
-                bw[q] = weight(np.sqrt(r2), re)
-                q += 1
-        cnt[i + 1] = q - p0
+            c += np.int64(dx * dx + dz * dz < re2)
+        cnt[i + 1] = c
     for i in range(n):
         cnt[i + 1] += cnt[i]
     iptr = cnt.astype(np.uint32)
     inbr = np.empty(cnt[n], np.uint32)
     iw = np.empty(cnt[n], np.float64)
-    for i in nb.prange(n):
-        p0 = np.int64(ptr[i])
+    for i in nb.prange(n):  # ... then fill the packed rows directly
+        xi = x[i]
+        zi = z[i]
         q = cnt[i]
-        for k in range(cnt[i + 1] - q):
-            inbr[q + k] = bidx[p0 + k]
-            iw[q + k] = bw[p0 + k]
+        for k in range(ptr[i], ptr[i + 1]):
+            j = nbr[k]
+            dx = x[j] - xi
+            dz = z[j] - zi
+            r2 = dx * dx + dz * dz
+            if r2 < re2:
+                inbr[q] = j
+                iw[q] = weight(np.sqrt(r2), re)
+                q += 1
     return iptr, inbr, iw
 
 

@@ -39,20 +39,34 @@ def assemble(free, m, iptr, inbr, iw, coef, diag_extra, free_diag):
     scaled by ``free_diag`` with a zero source (p = 0), and no other row couples to it: the matrix keeps its
     size and symmetry, so a preconditioner can be reused over several steps.  Diagonal first in each row.
 
-    One pass over the pairs: row i is written to its slot of a buffer laid out like the interaction list
-    (offset iptr[i] + i: room for the diagonal and every neighbour), then the rows are packed.  Rows are
-    independent, so both run in parallel; the index arrays are int32 (what scipy and pyamg use anyway: no
-    conversion copy, half the index traffic of every matrix-vector product)."""
-    size = np.int64(iptr[m]) + m
-    bidx = np.empty(size, np.int32)
-    bdat = np.empty(size, np.float64)
+    Two passes over the pairs, each parallel over the rows: count each row's entries (flags only), then fill the
+    packed rows directly.  (Before 2026-12-21: one pass into a buffer laid out like the list, then a packing
+    copy; on the 0.01 m dam break at t = 0.01 s 17.1 against 2.9 ms with two threads, 31.7 against 5.3 with
+    one -- the buffer's fresh pages every step.)  The index arrays are int32 (what scipy and pyamg use anyway:
+    no conversion copy, half the index traffic of every matrix-vector product)."""
     cnt = np.zeros(m + 1, np.int64)
     for i in nb.prange(m):
-        base = np.int64(iptr[i]) + i
-        bidx[base] = i
         if free[i]:
-            bdat[base] = free_diag
             cnt[i + 1] = 1
+            continue
+        c = 1
+        for k in range(iptr[i], iptr[i + 1]):
+            j = inbr[k]
+            if j < m and not free[j]:
+                c += 1
+        cnt[i + 1] = c
+    for r in range(m):
+        cnt[r + 1] += cnt[r]
+    if cnt[m] >= 2**31:
+        raise ValueError("PPE matrix too large for int32 indices")
+    indptr = cnt.astype(np.int32)
+    indices = np.empty(cnt[m], np.int32)
+    data = np.empty(cnt[m], np.float64)
+    for i in nb.prange(m):
+        base = cnt[i]
+        indices[base] = i
+        if free[i]:
+            data[base] = free_diag
             continue
         d = diag_extra
         q = base + 1
@@ -63,24 +77,10 @@ def assemble(free, m, iptr, inbr, iw, coef, diag_extra, free_diag):
             a = coef * iw[k]
             d += a
             if not free[j]:
-                bidx[q] = j
-                bdat[q] = -a
+                indices[q] = j
+                data[q] = -a
                 q += 1
-        bdat[base] = d
-        cnt[i + 1] = q - base
-    for r in range(m):
-        cnt[r + 1] += cnt[r]
-    if cnt[m] >= 2**31:
-        raise ValueError("PPE matrix too large for int32 indices")
-    indptr = cnt.astype(np.int32)
-    indices = np.empty(cnt[m], np.int32)
-    data = np.empty(cnt[m], np.float64)
-    for i in nb.prange(m):
-        base = np.int64(iptr[i]) + i
-        q = cnt[i]
-        for k in range(cnt[i + 1] - q):
-            indices[q + k] = bidx[base + k]
-            data[q + k] = bdat[base + k]
+        data[base] = d
     return indptr, indices, data
 
 
