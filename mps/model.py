@@ -257,17 +257,21 @@ class MPSModel:
         cell = kn.cell_index(P.x, P.z, self.gx0, self.gz0, self.cell_size, self.ncx, self.ncz)
         order, start = kn.counting_sort(cell, self.ncx * self.ncz)
         # n_list: the number density at these positions (r_e of eq 16), summed while the list is built
-        self.ptr, self.nbr, self.n_list = kn.build_list(P.x, P.z, cell, order, start, self.ncx, self.ncz,
-                                                        self.r_list, self.list_width, self.n_active, self.re_n,
-                                                        CELL_REACH)
-        self.pairs_n, self.pairs_l = self._interactions()
+        self.ptr, self.nbr, self.n_list, iptr = kn.build_list(P.x, P.z, cell, order, start, self.ncx, self.ncz,
+                                                              self.r_list, self.list_width, self.n_active,
+                                                              self.re_n, CELL_REACH)
+        self.pairs_n, self.pairs_l = self._interactions(iptr)
         return cell
 
-    def _interactions(self):
+    def _interactions(self, iptr_n=None):
         """The interaction lists (pairs within r_e, with their weights) of the density and Laplacian radii at
-        the particles' present positions, from the neighbour list; one list when the radii are equal."""
+        the particles' present positions, from the neighbour list; one list when the radii are equal.
+        ``iptr_n``: the density radius's row pointers if the list was just built (build_list counts them)."""
         P = self.particles
-        pn = kn.interaction_list(P.x, P.z, self.ptr, self.nbr, self.re_n)
+        if iptr_n is None:
+            pn = kn.interaction_list(P.x, P.z, self.ptr, self.nbr, self.re_n)
+        else:
+            pn = kn.interaction_fill(P.x, P.z, self.ptr, self.nbr, self.re_n, iptr_n)
         pl = pn if self.re_l == self.re_n else kn.interaction_list(P.x, P.z, self.ptr, self.nbr, self.re_l)
         return pn, pl
 

@@ -51,9 +51,11 @@ def counting_sort(cell, ncell):
 @nb.njit(cache=True, inline="always")
 def _scan(i, x, z, cell, order, cell_start, ncx, ncz, r2, out, base, cap, re, reach):
     """Neighbours of particle i (the (2 reach + 1)^2 cells around its own, row by row, each row's cells in x
-    order): the first ``cap`` go to out[base:], all are counted; returns (count, n_i) with
-    n_i = sum_j w(|r_ij|, re) over them in list order (seed eq 16)."""
+    order): the first ``cap`` go to out[base:], all are counted; returns (count, n_i, interacting) with
+    n_i = sum_j w(|r_ij|, re) over them in list order (seed eq 16) and the number of them closer than re."""
     s = 0.0
+    ki = 0
+    re2 = re * re
     c = cell[i]
     cx = c % ncx
     cz = c // ncx
@@ -79,7 +81,8 @@ def _scan(i, x, z, cell, order, cell_start, ncx, ncz, r2, out, base, cap, re, re
                     out[base + k] = j
                 k += 1
                 s += weight(np.sqrt(d2), re)
-    return k, s
+                ki += np.int64(d2 < re2)
+    return k, s, ki
 
 
 @nb.njit(cache=True, parallel=True)
@@ -87,7 +90,9 @@ def build_list(x, z, cell, order, cell_start, ncx, ncz, r_list, width, n_rows, r
     """CSR neighbour list: j in nbr[ptr[i]:ptr[i+1]] iff j != i and |r_j - r_i| < r_list, for the first
     ``n_rows`` particles, and their number density n_i = sum_j w(|r_ij|) for radius ``re`` <= r_list (seed
     eq 16; the same sum in the same order as :func:`mps.kernels.density.number_density` over this list, so
-    the same bits, without a second pass over the pairs).  The other particles get empty rows and n_i = 0 (the
+    the same bits, without a second pass over the pairs).  Returns (ptr, nbr, n, iptr): iptr, the row pointers
+    of the interaction list of radius ``re`` (pairs closer than re, counted in the same pass), is what
+    :func:`interaction_fill` needs to build that list in one more pass.  The other particles get empty rows and n_i = 0 (the
     model passes the non-dummy count: dummy particles are neighbours, but nothing is ever computed *for*
     them, and they are ~40 % of the particles of a tank with three dummy layers).
 
@@ -109,14 +114,17 @@ def build_list(x, z, cell, order, cell_start, ncx, ncz, r_list, width, n_rows, r
     r2 = r_list * r_list
     buf = np.empty(n_rows * width, np.uint32)
     cnt = np.zeros(n + 1, np.int64)
+    icnt = np.zeros(n + 1, np.int64)
     dens = np.zeros(n)
     for i in nb.prange(n_rows):
-        cnt[i + 1], dens[i] = _scan(i, x, z, cell, order, cell_start, ncx, ncz, r2, buf, i * width, width, re, reach)
+        cnt[i + 1], dens[i], icnt[i + 1] = _scan(i, x, z, cell, order, cell_start, ncx, ncz, r2, buf, i * width,
+                                                 width, re, reach)
     over = False
     for i in range(n):
         if cnt[i + 1] > width:
             over = True
         cnt[i + 1] += cnt[i]
+        icnt[i + 1] += icnt[i]
     if cnt[n] >= 2**32:
         raise ValueError("neighbour list too long for uint32 indices")
     ptr = cnt.astype(np.uint32)
@@ -129,7 +137,7 @@ def build_list(x, z, cell, order, cell_start, ncx, ncz, r_list, width, n_rows, r
             b = i * width
             for k in range(cnt[i + 1] - cnt[i]):
                 nbr[cnt[i] + k] = buf[b + k]
-    return ptr, nbr, dens
+    return ptr, nbr, dens, icnt.astype(np.uint32)
 
 
 @nb.njit(cache=True, parallel=True)
@@ -156,7 +164,7 @@ def interaction_list(x, z, ptr, nbr, re):
     n = ptr.shape[0] - 1
     re2 = re * re
     cnt = np.zeros(n + 1, np.int64)
-    for i in nb.prange(n):  # count (no square roots) ...
+    for i in nb.prange(n):
         xi = x[i]
         zi = z[i]
         c = 0
@@ -168,13 +176,21 @@ def interaction_list(x, z, ptr, nbr, re):
         cnt[i + 1] = c
     for i in range(n):
         cnt[i + 1] += cnt[i]
-    iptr = cnt.astype(np.uint32)
-    inbr = np.empty(cnt[n], np.uint32)
-    iw = np.empty(cnt[n], np.float64)
-    for i in nb.prange(n):  # ... then fill the packed rows directly
+    return interaction_fill(x, z, ptr, nbr, re, cnt.astype(np.uint32))
+
+
+@nb.njit(cache=True, parallel=True)
+def interaction_fill(x, z, ptr, nbr, re, iptr):
+    """The second pass of :func:`interaction_list`, given its row pointers ``iptr`` (the counts of pairs closer
+    than ``re``, summed: :func:`build_list` returns them for its density radius): (iptr, inbr, iw)."""
+    n = ptr.shape[0] - 1
+    re2 = re * re
+    inbr = np.empty(iptr[n], np.uint32)
+    iw = np.empty(iptr[n], np.float64)
+    for i in nb.prange(n):
         xi = x[i]
         zi = z[i]
-        q = cnt[i]
+        q = np.int64(iptr[i])
         for k in range(ptr[i], ptr[i + 1]):
             j = nbr[k]
             dx = x[j] - xi

@@ -53,8 +53,9 @@ def _neighbours(x, z, re):
     ncz = int(np.ceil((z.max() + r - z0) / r))
     cell = kn.cell_index(x, z, x0, z0, r, ncx, ncz)
     order, start = kn.counting_sort(cell, ncx * ncz)
-    ptr, nbr, _ = kn.build_list(x, z, cell, order, start, ncx, ncz, r, 128, len(x), re)  # 128 slots (overflow is handled)
-    return kn.interaction_list(x, z, ptr, nbr, re)
+    # 128 slots (overflow is handled); iptr: the interaction list's rows, counted in the same pass
+    ptr, nbr, _, iptr = kn.build_list(x, z, cell, order, start, ncx, ncz, r, 128, len(x), re)
+    return kn.interaction_fill(x, z, ptr, nbr, re, iptr)
 
 
 FIELDS = {

@@ -15,7 +15,7 @@ def neighbour_lists(x, z, r_list, re, width, n_rows=None):
     cell = kn.cell_index(x, z, x0, z0, r_list, ncx, ncz)
     order, start = kn.counting_sort(cell, ncx * ncz)
     rows = x.shape[0] if n_rows is None else n_rows
-    return kn.build_list(x, z, cell, order, start, ncx, ncz, r_list, width, rows, re)
+    return kn.build_list(x, z, cell, order, start, ncx, ncz, r_list, width, rows, re)[:3]
 
 
 def interactions(x, z, r_list, re, width):

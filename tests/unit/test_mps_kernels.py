@@ -35,7 +35,8 @@ def cloud():
     ncz = int((z.max() - z0) / h) + 2
     cell = kn.cell_index(x, z, x0, z0, h, ncx, ncz)
     order, start = kn.counting_sort(cell, ncx * ncz)
-    ptr, nbr, dens = kn.build_list(x, z, cell, order, start, ncx, ncz, h, 64, n, RE)
+    ptr, nbr, dens, iptr = kn.build_list(x, z, cell, order, start, ncx, ncz, h, 64, n, RE)
+    assert np.array_equal(iptr, kn.interaction_list(x, z, ptr, nbr, RE)[0])  # counted in the same pass
     # interaction lists (pairs within r_e, with weights) of the density radius RE and the Laplacian radius RL
     ire, irl = kn.interaction_list(x, z, ptr, nbr, RE), kn.interaction_list(x, z, ptr, nbr, RL)
     return dict(x=x, z=z, kind=kind, ptr=ptr, nbr=nbr, dens=dens, ire=ire, irl=irl, h=h, vx=rng.normal(size=n),
@@ -49,16 +50,17 @@ def test_neighbour_list_overflow_path_gives_the_same_list(cloud):
     c = cloud
     counts = np.diff(c["ptr"].astype(np.int64))
     assert counts.max() <= 64 and counts.max() > 8  # the fixture used the one-pass path
-    ptr, nbr, dens = kn.build_list(c["x"], c["z"], c["cell"], c["order"], c["start"], c["ncx"], c["ncz"], c["h"], 8,
-                                   len(c["x"]), RE)
+    ptr, nbr, dens, iptr = kn.build_list(c["x"], c["z"], c["cell"], c["order"], c["start"], c["ncx"], c["ncz"],
+                                         c["h"], 8, len(c["x"]), RE)
     assert np.array_equal(ptr, c["ptr"]) and np.array_equal(nbr, c["nbr"]) and np.array_equal(dens, c["dens"])
+    assert np.array_equal(iptr, c["ire"][0])
 
 
 def test_neighbour_list_rows_beyond_n_rows_are_empty(cloud):
     c = cloud
     k = len(c["x"]) // 2
-    ptr, nbr, dens = kn.build_list(c["x"], c["z"], c["cell"], c["order"], c["start"], c["ncx"], c["ncz"], c["h"],
-                                   64, k, RE)
+    ptr, nbr, dens, _ = kn.build_list(c["x"], c["z"], c["cell"], c["order"], c["start"], c["ncx"], c["ncz"],
+                                      c["h"], 64, k, RE)
     assert np.array_equal(ptr[: k + 1], c["ptr"][: k + 1]) and np.all(ptr[k:] == ptr[k])
     assert np.array_equal(nbr, c["nbr"][: c["ptr"][k]])
     assert np.array_equal(dens[:k], c["dens"][:k]) and np.all(dens[k:] == 0.0)
@@ -74,7 +76,7 @@ def test_neighbour_list_with_half_cells_and_reach_2(cloud):
     ncz = int((c["z"].max() - z0) / h) + 2
     cell = kn.cell_index(c["x"], c["z"], x0, z0, h, ncx, ncz)
     order, start = kn.counting_sort(cell, ncx * ncz)
-    ptr, nbr, dens = kn.build_list(c["x"], c["z"], cell, order, start, ncx, ncz, c["h"], 64, len(c["x"]), RE, 2)
+    ptr, nbr, dens, _ = kn.build_list(c["x"], c["z"], cell, order, start, ncx, ncz, c["h"], 64, len(c["x"]), RE, 2)
     assert np.array_equal(ptr, c["ptr"])
     for i in range(len(c["x"])):
         assert set(nbr[ptr[i]:ptr[i + 1]]) == set(c["nbr"][c["ptr"][i]:c["ptr"][i + 1]])
