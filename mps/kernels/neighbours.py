@@ -1,9 +1,11 @@
 """Background-cell neighbour search (seed §2.3.5): O(N) by a grid of cells of a fraction of the list radius.
 
 Particles are counting-sorted by cell (cell-major order, so that neighbours are close in memory), then a CSR
-list of every pair closer than ``r_list`` is built in two passes (count, fill).  The list radius carries a
-skin beyond the largest r_e so that one list serves the whole step while particles move less than half the
-skin (the Courant limit of seed eq 12 with alpha_dt <= 0.25 guarantees it; the model checks it).
+list of every pair closer than ``r_list`` is built in one distance pass (:func:`build_list`).  The list radius
+carries a skin beyond the largest r_e so that one list serves the whole step while particles move less than half
+the skin (the Courant limit of seed eq 12 with alpha_dt <= 0.25 guarantees it; the model checks it).  From it,
+the interaction list of a radius r_e (the pairs within r_e with their weights, :func:`interaction_list` /
+:func:`interaction_fill`) is what the pair kernels at one set of positions loop over.
 """
 
 from __future__ import annotations
