@@ -94,9 +94,9 @@ def build_list(x, z, cell, order, cell_start, ncx, ncz, r_list, width, n_rows, r
     eq 16; the same sum in the same order as :func:`mps.kernels.density.number_density` over this list, so
     the same bits, without a second pass over the pairs).  Returns (ptr, nbr, n, iptr): iptr, the row pointers
     of the interaction list of radius ``re`` (pairs closer than re, counted in the same pass), is what
-    :func:`interaction_fill` needs to build that list in one more pass.  The other particles get empty rows and n_i = 0 (the
-    model passes the non-dummy count: dummy particles are neighbours, but nothing is ever computed *for*
-    them, and they are ~40 % of the particles of a tank with three dummy layers).
+    :func:`interaction_fill` needs to build that list in one more pass.  The other particles get empty rows and
+    n_i = 0 (the model passes the non-dummy count: dummy particles are neighbours, but nothing is ever computed
+    *for* them, and they are ~40 % of the particles of a tank with three dummy layers).
 
     The cells (of ``cell``) must be at least r_list / ``reach`` wide: the scan covers ``reach`` cells on each
     side.  The model uses reach 2 (cells of r_list / 2: the 5 x 5 cells cover 81 d0^2 of candidates against

@@ -20,7 +20,6 @@ import numba as nb
 import numpy as np
 
 
-
 @nb.njit(cache=True)
 def free_surface(n_star, m, surface_threshold):
     """free[i] = n*_i < beta n0 (seed eq 19) for the m non-dummy particles (stored first)."""

@@ -10,16 +10,17 @@ tests/validation/test_coupling_nest_mps*.py``), H_mps / H_far, mean of three rea
   CI   piston   1 L 0.899 (0.927, 0.885, 0.886), 2 L 0.884 (0.929, 0.855, 0.870)
   FULL flexible 1 L 0.947 (0.959, 0.912, 0.970), 2 L 0.984 (0.959, 0.990, 1.004)   (-m long, 5 243 steps, ~3.5 min
   FULL piston   1 L 0.903 (0.891, 0.898, 0.920), 2 L 0.922 (0.925, 0.910, 0.931)    per run on one thread)
+  CI   piston, piston_correction biesel  1 L 0.917 (0.938, 0.914, 0.898), 2 L 0.924 (0.910, 0.929, 0.934)
+  FULL piston, piston_correction biesel  1 L 0.950 (0.939, 0.978, 0.933), 2 L 0.940 (0.944, 0.930, 0.946)
 Re-measured 2026-12-21, the same code on that day's fresh install (the runs repeat to the bit at 1 and 2 threads
 within one install, but the 12-19 and 12-21 installs give different realisations -- round-off of other builds):
   CI   flexible 1 L 0.898 (0.874, 0.930, 0.889), 2 L 0.916 (0.904, 0.910, 0.934)
   CI   piston   1 L 0.879 (0.905, 0.826, 0.906), 2 L 0.899 (0.964, 0.865, 0.869)
+  CI   piston, piston_correction biesel  1 L 0.956 (0.964, 0.958, 0.947), 2 L 0.926 (0.929, 0.944, 0.905)
 The 12-21 flexible set failed the guard built on the 12-19 set alone (2 L 0.916 < 0.978 - 0.05): two sets of
 three differ by more than one set's scatter suggests (sd of a 3-mean ~0.02), so since 2026-12-21 the measured
 levels MEASURED_CI are the means of all six realisations of the two installs (flexible 0.914 / 0.947, piston
 0.889 / 0.892); GUARD_MARGIN unchanged.  The 10 % target at 2 L is met by the flexible wall in both sets.
-  CI   piston, piston_correction biesel  1 L 0.917 (0.938, 0.914, 0.898), 2 L 0.924 (0.910, 0.929, 0.934)
-  FULL piston, piston_correction biesel  1 L 0.950 (0.939, 0.978, 0.933), 2 L 0.940 (0.944, 0.930, 0.946)
 Five realisations per setting (dt_max 1.9-2.1 ms, clamp off / on): flexible 0.921 / 0.918 at 1 L (sd 0.023 /
 0.044), 0.959 / 0.939 at 2 L (sd 0.032 / 0.041); piston 0.894 / 0.888 (sd 0.019 / 0.042), 0.901 / 0.898 (sd
 0.037 / 0.014): the clamp makes no difference here beyond the scatter (README "Why no clamp").

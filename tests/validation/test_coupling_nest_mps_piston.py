@@ -11,10 +11,10 @@ at 2 L missed by 1.6 %: a strict xfail with that number (five realisations, dt_m
 FULL (-m long, h/d0 = 20) 1 L 0.903 (0.891, 0.898, 0.920), 2 L 0.922 (0.925, 0.910, 0.931) -- met.
 Re-measured 2026-12-21 on a fresh install (other builds, other realisations; same code): CI 1 L 0.879 (0.905,
 0.826, 0.906), 2 L 0.899 (0.964, 0.865, 0.869) -- below the target by 0.0006.  Over the six realisations of both
-installs 0.889 / 0.892 (the guard's level since).  At CI size the piston's 2 L mean sits on the 10 % edge (0.884 and
-0.899 over two sets of three, 0.901 over five; sd of a 3-mean ~0.025), so whether a set of three reads 0.899 or 0.901 is a draw:
-the verdict is a non-strict xfail since 2026-12-21 (reported as XFAIL or XPASS in the summary), and the guard
-holds the level.
+installs 0.889 / 0.892 (the guard's level since).  At CI size the piston's 2 L mean sits on the 10 % edge (0.884
+and 0.899 over two sets of three, 0.901 over five; sd of a 3-mean ~0.025), so whether a set of three reads 0.899
+or 0.901 is a draw: the verdict is a non-strict xfail since 2026-12-21 (reported as XFAIL or XPASS in the
+summary), and the guard holds the level.
 The same piston with ``nest.piston_correction: biesel`` (U filtered by kh / F(kh), which removes the 0.943):
 tests/validation/test_coupling_nest_mps_piston_biesel.py, CI 0.917 / 0.924 -- met.
 """

@@ -10,8 +10,9 @@ the flexible wall.  Nothing is fitted: the gain is linear wavemaker theory at th
 Measured 2026-12-19 (``python -m pytest -n 0 -s tests/validation/test_coupling_nest_mps_piston_biesel.py [-m
 long]``), mean of three realisations (single runs): CI 1 L 0.917 (0.938, 0.914, 0.898), 2 L 0.924 (0.910, 0.929,
 0.934) -- the 10 % target met at 2 L (the flux-matched piston: 0.899 / 0.884, missed); FULL (h/d0 = 20) 1 L
-0.950 (0.939, 0.978, 0.933), 2 L 0.940 (0.944, 0.930, 0.946) -- met (flux-matched: 0.903 / 0.922).  In that set the flexible wall was the closer of the two at 2 L (0.978 in CI): it carries the section's
-vertical profile, so it needs no transfer function and makes no evanescent modes to speak of.
+0.950 (0.939, 0.978, 0.933), 2 L 0.940 (0.944, 0.930, 0.946) -- met (flux-matched: 0.903 / 0.922).  In that set
+the flexible wall was the closer of the two at 2 L (0.978 in CI): it carries the section's vertical profile, so it
+needs no transfer function and makes no evanescent modes to speak of.
 Re-measured 2026-12-21 on a fresh install (other builds, other realisations; same code): CI 1 L 0.956 (0.964,
 0.958, 0.947), 2 L 0.926 (0.929, 0.944, 0.905) -- met; in that set the Biesel piston is closer than the flexible
 wall (0.898 / 0.916) at both gauges.  Over the six realisations of both installs (the guard's level since): Biesel
