@@ -175,9 +175,9 @@ def fake_solvers(monkeypatch, fake_scene_class):
 
 # The longest modules of the default suite (seconds on a fresh clone, one numba thread: their module fixtures run
 # whole nests), collected first so that the two xdist workers start on them together and share the short rest.
-_LONGEST_FIRST = ("validation/test_coupling_nest_mps.py", "validation/test_coupling_nest_mps_piston.py",
+_LONGEST_FIRST = ("validation/test_coupling_nest_mps.py", "validation/test_coupling_nest_mps_piston_biesel.py",
                   "validation/test_nest_goda.py",
-                  "validation/test_mps_absorption.py", "validation/test_mps_piston_biesel.py",
+                  "validation/test_mps_piston_biesel.py", "validation/test_mps_absorption.py",
                   "validation/test_mps_weir.py")
 
 

@@ -17,6 +17,15 @@ or 0.901 is a draw: the verdict is a non-strict xfail since 2026-12-21 (reported
 summary), and the guard holds the level.
 The same piston with ``nest.piston_correction: biesel`` (U filtered by kh / F(kh), which removes the 0.943):
 tests/validation/test_coupling_nest_mps_piston_biesel.py, CI 0.917 / 0.924 -- met.
+
+Since 2026-12-21 (evening) all four tests here run with ``-m long`` only: the default suite took 1 492 s on CI
+(and 22.5 min on a fresh clone here) against its 15-min budget, and of the three CI nest files (~450-480 s each on
+that box) this one adds the least the other two do not check: its CI verdict is a non-strict xfail (the mean sits
+on the 10 % edge), the rigid-piston wavemaker it drives is the one the Biesel-piston module drives at CI size
+(only the stroke's filter differs), and the flux-matched stroke itself stays in the default suite through
+tests/unit/test_coupling_stroke.py (V = U, drift, ramp) and the piston case of
+tests/validation/test_coupling_drift.py (50 irregular waves through the near field).  The CI size is kept here,
+behind the marker, with its measured level.
 """
 
 from __future__ import annotations
@@ -37,10 +46,12 @@ MEASURED_FULL = (0.903, 0.922)
 ci, full = kind_fixtures("piston")
 
 
+@pytest.mark.long
 def test_ci_size_piston_holds_its_measured_level(ci):
     guard(ci, MEASURED_CI)
 
 
+@pytest.mark.long
 @pytest.mark.xfail(strict=False, reason="on the 10 % edge: 2 L means 0.884 / 0.899 over two sets of three "
                                         "realisations, 0.892 over the six (Biesel's 0.943 times the MPS's loss); "
                                         "a set of three can land either side, the guard holds the level")
