@@ -2,8 +2,10 @@
 
 One step (seed eqs 2-13):
 
-1. neighbour list at r^k (background cells, seed §2.3.5) with a skin of 0.5 d0, and the interaction list of each
-   r_e (the pairs within it with their weights, eq 15: what the pair kernels of one set of positions loop over;
+1. neighbour list (background cells, seed §2.3.5) with a skin of 0.5 d0 beyond r_e, built again only when it
+   no longer holds (a particle moved more than half the skin since it was built, or the particles were
+   re-sorted, removed or added: ``_list_holds``), and the interaction list of each r_e at r^k (the pairs within it
+   with their weights, eq 15: what the pair kernels of one set of positions loop over;
    ``kernels/neighbours.interaction_list``);
 2. explicit stage (eqs 3-4): the explicit terms the scene asks for (gravity; viscosity eqs 17-18) give u*, and
    the particles move to r_k + theta dt u* (``numerics.pressure_stage_theta``: 1 is the seed's r*, the default
@@ -49,7 +51,12 @@ from .linsolve import make_solver
 from .options import NearField
 
 DIM = 2
-SKIN = 0.5  # neighbour-list skin in units of d0
+# neighbour-list skin in units of d0.  The list is reused while every particle has moved less than half of it
+# (2026-12-21 evening; before, a new list every step).  CI nest (flexible wall, one thread, first 1 s of near
+# field, 607 steps): 84 lists instead of 607 (the re-sort every 10 steps caps the reuse), near field 24.6 -> 21.4 s
+# (neighbours 5.9 -> 3.4 s); 0.02 m dam break (first 0.3 s): the front moves ~0.2 d0 per step, a list every ~2
+# steps, and the interaction lists' count pass then eats the saving (12.8 / 14.9 s before, 13.2 / 14.5 s after).
+SKIN = 0.5
 CELL_REACH = 2  # background cells of r_list / CELL_REACH; the neighbour scan covers CELL_REACH cells each side
 
 
@@ -191,6 +198,8 @@ class MPSModel:
         self.wall_guard_hits = 0  # fluid particles the wall guard turned back (kernels/wall_guard.py)
         self.shifting = opt.shifting
         self.max_shift = 0.0  # largest particle shift of the run [m] (kernels/shifting.py)
+        # the kernels after the correction loop over the neighbour list at r_{k+1}
+        self._needs_list_after_move = any(x is not None for x in (self.shifting, self.collision, self.wall_guard))
         self.solver = make_solver(ps, self.n_active)
         # re-sort by cell every 10 steps: memory locality, and a narrow PPE bandwidth for the two-phase
         # Gauss-Seidel smoother (kernels/amg.py); the AMG hierarchy is permuted along, not rebuilt
@@ -225,6 +234,8 @@ class MPSModel:
         self.ppe_iterations = 0
         self.ppe_unconverged = 0
         self.ptr = self.nbr = None
+        self._x_built = self._z_built = None  # positions the neighbour list was built at
+        self.list_builds = 0
         self.pairs_n = self.pairs_l = None  # interaction lists at r_k (kernels/neighbours.interaction_list)
         self.stage_pairs_n = self.stage_pairs_l = None  # ... at the pressure stage's positions
         self.n_k = None
@@ -252,16 +263,41 @@ class MPSModel:
 
     # ---- pieces of the step ------------------------------------------------------------------------------
 
-    def _neighbours(self):
+    def _neighbours(self, interactions: bool = True):
+        """Build the neighbour list at the present positions (and, unless ``interactions`` is False, the
+        interaction lists and the number density n_list there)."""
         P = self.particles
         cell = kn.cell_index(P.x, P.z, self.gx0, self.gz0, self.cell_size, self.ncx, self.ncz)
         order, start = kn.counting_sort(cell, self.ncx * self.ncz)
         # n_list: the number density at these positions (r_e of eq 16), summed while the list is built
-        self.ptr, self.nbr, self.n_list, iptr = kn.build_list(P.x, P.z, cell, order, start, self.ncx, self.ncz,
-                                                              self.r_list, self.list_width, self.n_active,
-                                                              self.re_n, CELL_REACH)
-        self.pairs_n, self.pairs_l = self._interactions(iptr)
+        self.ptr, self.nbr, n_list, iptr = kn.build_list(P.x, P.z, cell, order, start, self.ncx, self.ncz,
+                                                         self.r_list, self.list_width, self.n_active,
+                                                         self.re_n, CELL_REACH)
+        self._x_built, self._z_built = P.x.copy(), P.z.copy()
+        self.list_builds += 1
+        if interactions:
+            self.n_list = n_list
+            self.pairs_n, self.pairs_l = self._interactions(iptr)
         return cell
+
+    def _list_holds(self) -> bool:
+        """The neighbour list still holds every pair within r_e: the same particles, none moved more than half
+        the skin since it was built (kernels/neighbours.max_displacement)."""
+        P = self.particles
+        return (self._x_built is not None and self._x_built.shape[0] == P.n
+                and 2.0 * kn.max_displacement(P.x, P.z, self._x_built, self._z_built) <= SKIN * self.d0)
+
+    def _pairs_here(self):
+        """The interaction lists and n_list at the present positions: from the list if it holds, else from a
+        new one."""
+        if not self._list_holds():
+            self._neighbours()
+            return
+        self.pairs_n, self.pairs_l = self._interactions()
+        self.n_list = number_density(self.pairs_n[0], self.pairs_n[2])
+
+    def _invalidate_list(self) -> None:
+        self._x_built = None
 
     def _interactions(self, iptr_n=None):
         """The interaction lists (pairs within r_e, with their weights) of the density and Laplacian radii at
@@ -285,6 +321,7 @@ class MPSModel:
         P.permute(order)
         self.n_now = self.n_now[order]
         self.solver.permute(order[:m])
+        self._invalidate_list()
 
     def _max_fluid_speed(self) -> float:
         """max |u_i| over the fluid particles (0 without fluid; NaN if a velocity is NaN)."""
@@ -327,7 +364,7 @@ class MPSModel:
             raise Diverged(f"near field: dt = {dt:.3e} s fell below dt_min_s = {self.opt.numerics.dt_min_s:g} "
                            f"at t = {self.t:.4f} s")
         c = _time.perf_counter()
-        self._neighbours()
+        self._pairs_here()
         c1 = _time.perf_counter()
         tm["neighbours"] += c1 - c
 
@@ -346,12 +383,14 @@ class MPSModel:
         vstar = self._max_fluid_speed()
         if not np.isfinite(vstar):
             raise Diverged(f"near field: non-finite velocity after the explicit stage at t = {self.t:.4f} s")
-        if vstar * dt > 0.5 * SKIN * self.d0:  # moved further than the list skin allows: rebuild
-            self._neighbours()
-        # the pressure stage's interacting pairs: at theta = 0 nothing has moved since the list was built
-        # (moving walls stand where they were placed), so the lists at r_k serve
-        self.stage_pairs_n, self.stage_pairs_l = (self.pairs_n, self.pairs_l) if self.theta == 0.0 \
-            else self._interactions()
+        # the pressure stage's interacting pairs: at theta = 0 nothing has moved since the lists at r_k were
+        # made (moving walls stand where they were placed), so they serve
+        if self.theta == 0.0:
+            self.stage_pairs_n, self.stage_pairs_l = self.pairs_n, self.pairs_l
+        else:
+            if not self._list_holds():
+                self._neighbours(interactions=False)
+            self.stage_pairs_n, self.stage_pairs_l = self._interactions()
         c2 = _time.perf_counter()
         tm["explicit"] += c2 - c1
 
@@ -391,6 +430,11 @@ class MPSModel:
         kg.correct(P.x, P.z, P.vx, P.vz, gx, gz, P.kind, dt / self.rho, dt, (1.0 - self.theta) * dt)
         for place in self.walls_to_place:
             place()
+        if self._needs_list_after_move and not self._list_holds():
+            c5 = _time.perf_counter()
+            self._neighbours(interactions=False)  # for shifting, collisions and the wall guard at r_{k+1}
+            tm["neighbours"] += _time.perf_counter() - c5
+            c4 += _time.perf_counter() - c5  # (counted once: not in the correction's time)
         if self.shifting is not None:
             diffusion = self.shifting.coefficient * self.d0 * self._max_fluid_speed() * dt
             s = ks.shift(P.x, P.z, P.kind, free, self.ptr, self.nbr, self.re_n, self.grad_coef, diffusion,
@@ -429,6 +473,7 @@ class MPSModel:
                 keep = ~gone
                 P.permute(np.flatnonzero(keep))
                 self.n_now = self.n_now[keep]
+                self._invalidate_list()
                 self.n_active -= int(gone.sum())  # removed particles are fluid, all in the first block
         if self.inflows:
             changed = False
@@ -443,6 +488,7 @@ class MPSModel:
                 P.permute(order)
                 self.n_now = self.n_now[order]
                 self.n_active = int(np.count_nonzero(P.kind != DUMMY))
+                self._invalidate_list()
                 self.solver.invalidate()
         if self.outflows or self.inflows:
             n_fluid = int(np.count_nonzero(P.kind == FLUID))

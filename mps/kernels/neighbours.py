@@ -2,8 +2,9 @@
 
 Particles are counting-sorted by cell (cell-major order, so that neighbours are close in memory), then a CSR
 list of every pair closer than ``r_list`` is built in one distance pass (:func:`build_list`).  The list radius
-carries a skin beyond the largest r_e so that one list serves the whole step while particles move less than half
-the skin (the Courant limit of seed eq 12 with alpha_dt <= 0.25 guarantees it; the model checks it).  From it,
+carries a skin beyond the largest r_e so that one list serves while no particle has moved more than half the
+skin since it was built (:func:`max_displacement`; the model checks it before each use and builds a new list
+when it no longer holds: every step in a fast dam-break front, every ~7 in the CI nest's waves).  From it,
 the interaction list of a radius r_e (the pairs within r_e with their weights, :func:`interaction_list` /
 :func:`interaction_fill`) is what the pair kernels at one set of positions loop over.
 """
@@ -203,6 +204,23 @@ def interaction_fill(x, z, ptr, nbr, re, iptr):
                 iw[q] = weight(np.sqrt(r2), re)
                 q += 1
     return iptr, inbr, iw
+
+
+@nb.njit(cache=True)
+def max_displacement(x, z, x_built, z_built):
+    """max_i |r_i - r_i(built)|: how far the particles moved since the list was built.  The list of radius
+    r_list = r_e + skin still holds every pair closer than r_e while 2 max_i |dr_i| <= skin (a pair closer than
+    r_e now was closer than r_e + |dr_i| + |dr_j| then)."""
+    m = 0.0
+    for i in range(x.shape[0]):
+        dx = x[i] - x_built[i]
+        dz = z[i] - z_built[i]
+        d2 = dx * dx + dz * dz
+        if d2 > m:
+            m = d2
+        elif d2 != d2:  # a NaN position: no list holds
+            return np.inf
+    return np.sqrt(m)
 
 
 def list_width(r_list_over_d0: float, dim: int = 2) -> int:
