@@ -18,7 +18,8 @@ of contiguous blocks no narrower than the matrix bandwidth (particles are sorted
 horizontal band of the flow and a row only couples to its own and the adjacent blocks); the even blocks are
 swept at once, then the odd ones.  Blocks of one phase never touch each other's unknowns, so this is an
 ordinary Gauss-Seidel sweep in a fixed row order, the same bits for any NUMBA_NUM_THREADS; with one block it is
-exactly pyamg's ``gauss_seidel`` (tested).  Dot products are summed over fixed blocks for the same reason.
+pyamg's ``gauss_seidel`` up to the order of each row's sum (``pcg.row_dot``; tested).  Dot products are summed
+over fixed blocks for the same reason.
 
 CG (as in ``kernels/pcg.py``): r0 = b - A x0, z = M r, p = z;  alpha = (r.z)/(p.Ap), x += alpha p,
 r -= alpha Ap, z = M r, beta = (r.z)_new/(r.z), p = z + beta p, until |r| <= tol |b|.
@@ -29,6 +30,8 @@ from __future__ import annotations
 import numba as nb
 import numpy as np
 
+from .pcg import row_dot
+
 DOT_BLOCKS = 8  # partial sums of the dot products (fixed: results must not depend on the thread count)
 MAX_SMOOTHER_BLOCKS = 8
 
@@ -38,13 +41,11 @@ N, VOFF, APTR, ANZ, PPTR, PNZ, RPTR, RNZ = range(8)
 
 @nb.njit(cache=True, parallel=True)
 def spmv(indptr, indices, data, x, out):
-    """out = A x (CSR), rows in parallel (each row summed by one thread: deterministic)."""
+    """out = A x (CSR, unsigned index arrays), rows in parallel (each row summed by one thread, by
+    ``pcg.row_dot``: deterministic)."""
     n = indptr.shape[0] - 1
     for i in nb.prange(n):
-        s = 0.0
-        for q in range(indptr[i], indptr[i + 1]):
-            s += data[q] * x[indices[q]]
-        out[i] = s
+        out[i] = row_dot(indptr[i], indptr[i + 1], indices, data, x)
 
 
 @nb.njit(cache=True, parallel=True)
@@ -65,13 +66,11 @@ def dot(a, b):
 
 @nb.njit(cache=True)
 def _gs_rows(indptr, indices, data, x, b, lo, hi, forward):
-    """x_i <- (b_i - sum_{j != i} a_ij x_j) / a_ii for rows lo..hi-1 in order (diagonal stored first)."""
+    """x_i <- (b_i - sum_{j != i} a_ij x_j) / a_ii for rows lo..hi-1 in order (diagonal stored first; the sum by
+    ``pcg.row_dot``)."""
     for s in range(hi - lo):
         i = lo + s if forward else hi - 1 - s
-        acc = b[i]
-        for q in range(indptr[i] + np.uint32(1), indptr[i + 1]):  # unsigned q: no wrap-around tests
-            acc -= data[q] * x[indices[q]]
-        x[i] = acc / data[indptr[i]]
+        x[i] = (b[i] - row_dot(indptr[i] + np.uint32(1), indptr[i + 1], indices, data, x)) / data[indptr[i]]
 
 
 @nb.njit(cache=True, parallel=True)

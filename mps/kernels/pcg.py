@@ -12,16 +12,40 @@ import numba as nb
 import numpy as np
 
 
+@nb.njit(cache=True, inline="always")
+def row_dot(q0, q1, indices, data, x):
+    """sum_{q0 <= q < q1} data[q] x[indices[q]] (q0, q1 unsigned) in four interleaved partial sums, added as
+    (s0 + s1) + (s2 + s3): four independent chains of additions instead of one, so the loop is no longer bound
+    by the latency of each addition waiting for the last.  Fixed order, no fast-math: the same bits on every
+    machine and thread count.  Measured 2026-12-21 (one thread, AMG-CG on a 6 262-unknown PPE matrix of the CI
+    nest, 25 entries per row, 11 iterations, alternating 30 times): 15.1 -> 13.1 ms per solve (minimum), 17.9 ->
+    15.4 ms (median), with this in the sparse products and the Gauss-Seidel sweeps."""
+    a0 = 0.0
+    a1 = 0.0
+    a2 = 0.0
+    a3 = 0.0
+    m = (q1 - q0) // np.uint32(4)
+    q = q0
+    for _ in range(m):
+        a0 += data[q] * x[indices[q]]
+        a1 += data[q + np.uint32(1)] * x[indices[q + np.uint32(1)]]
+        a2 += data[q + np.uint32(2)] * x[indices[q + np.uint32(2)]]
+        a3 += data[q + np.uint32(3)] * x[indices[q + np.uint32(3)]]
+        q += np.uint32(4)
+    while q < q1:
+        a0 += data[q] * x[indices[q]]
+        q += np.uint32(1)
+    return (a0 + a1) + (a2 + a3)
+
+
 @nb.njit(cache=True)
 def spmv(indptr, indices, data, x, out):
-    """out = A x for CSR A.  Serial on purpose: it runs ~100 times a step, and a parallel region per call
-    costs more in thread wake-ups than it saves at these sizes (and collapses when the cores are shared)."""
+    """out = A x for CSR A (unsigned index arrays), each row by :func:`row_dot`.  Serial on purpose: it runs
+    ~100 times a step, and a parallel region per call costs more in thread wake-ups than it saves at these
+    sizes (and collapses when the cores are shared)."""
     n = indptr.shape[0] - 1
     for i in range(n):
-        s = 0.0
-        for q in range(indptr[i], indptr[i + 1]):
-            s += data[q] * x[indices[q]]
-        out[i] = s
+        out[i] = row_dot(indptr[i], indptr[i + 1], indices, data, x)
 
 
 @nb.njit(cache=True)
