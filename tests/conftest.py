@@ -175,6 +175,9 @@ def fake_solvers(monkeypatch, fake_scene_class):
 
 # The longest modules of the default suite (seconds on a fresh clone, one numba thread: their module fixtures run
 # whole nests), collected first so that the two xdist workers start on them together and share the short rest.
+# xdist (>= 3.5) would reorder the files by their number of tests and start these last, unless told not to:
+# ``--no-loadscope-reorder`` in pyproject's addopts (xdist >= 3.8; on 2026-12-21 without it the two workers
+# ended ~200 s apart, 1 292 s for the suite).
 _LONGEST_FIRST = ("validation/test_coupling_nest_mps.py", "validation/test_coupling_nest_mps_piston_biesel.py",
                   "validation/test_nest_goda.py",
                   "validation/test_mps_piston_biesel.py", "validation/test_mps_absorption.py",
