@@ -24,6 +24,16 @@ levels MEASURED_CI are the means of all six realisations of the two installs (fl
 Five realisations per setting (dt_max 1.9-2.1 ms, clamp off / on): flexible 0.921 / 0.918 at 1 L (sd 0.023 /
 0.044), 0.959 / 0.939 at 2 L (sd 0.032 / 0.041); piston 0.894 / 0.888 (sd 0.019 / 0.042), 0.901 / 0.898 (sd
 0.037 / 0.014): the clamp makes no difference here beyond the scatter (README "Why no clamp").
+Re-measured 2026-12-21 evening after two round-off-level changes (other realisations of the same physics): the
+neighbour list reused while it holds (4a86613; ``-n 0 -s``, this box's install) and then the PPE solvers' row sums
+in four partial sums (2784a24; a fresh clone's ``.ci/run`` with ``-rP``):
+  4a86613  CI flexible 1 L 0.915 (0.886, 0.952, 0.908), 2 L 0.948 (0.931, 0.945, 0.969)
+           CI piston, piston_correction biesel  1 L 0.966 (0.935, 0.962, 1.002), 2 L 0.958 (0.921, 0.968, 0.986)
+  2784a24  CI flexible 1 L 0.905 (0.886, 0.910, 0.920), 2 L 0.962 (0.933, 0.947, 1.006)
+           CI piston, piston_correction biesel  1 L 0.955 (0.968, 0.952, 0.945), 2 L 0.923 (0.925, 0.942, 0.901)
+MEASURED_CI since: the means of the twelve realisations of the four sets (flexible 0.912 / 0.951, sd of one run
+0.027 / 0.031; Biesel piston 0.949 / 0.933, sd 0.027 / 0.025); the flux-matched piston's CI runs are behind
+``-m long`` since (its module doc).
 
 Which is closer: the flexible wall, at both gauges in the mean and in every single realisation at 2 L but one
 (dt_max 2.1 ms: 0.904 against the piston's 0.940).  Why: the flux-matched piston feeds only the depth mean of the
@@ -124,9 +134,9 @@ pytest.importorskip("mps.model")
 from _nest_flume import guard, kind_fixtures  # noqa: E402
 
 
-#: measured mean ratios H_mps / H_far (1 L, 2 L) over the six CI realisations of 12-19 and 12-21 (module doc);
-#: _nest_flume.guard sits 0.05 below
-MEASURED_CI = (0.914, 0.947)
+#: measured mean ratios H_mps / H_far (1 L, 2 L) over the twelve CI realisations of 12-19, 12-21, 4a86613 and
+#: 2784a24 (module doc); _nest_flume.guard sits 0.05 below
+MEASURED_CI = (0.912, 0.951)
 MEASURED_FULL = (0.947, 0.984)
 
 

@@ -19,6 +19,9 @@ wall (0.898 / 0.916) at both gauges.  Over the six realisations of both installs
 piston 0.937 / 0.925, flexible 0.914 / 0.947, flux-matched piston 0.889 / 0.892 -- the flux-matched piston is the
 farthest at both gauges; between the flexible wall and the Biesel piston the order changes from set to set (their
 difference, ~0.02, is about one standard error of the six-run means).
+Re-measured 2026-12-21 evening after the neighbour-list reuse (4a86613) and the PPE row sums (2784a24), round-off
+changes (numbers in test_coupling_nest_mps.py's module doc): CI 1 L 0.966 / 0.955, 2 L 0.958 / 0.923 -- met; over
+the twelve realisations of the four sets 0.949 / 0.933 (the guard's level since), flexible 0.912 / 0.951.
 """
 
 from __future__ import annotations
@@ -31,8 +34,9 @@ pytest.importorskip("mps.model")
 from _nest_flume import guard, kind_fixtures  # noqa: E402
 
 
-#: measured mean ratios H_mps / H_far (1 L, 2 L) over the six CI realisations of 12-19 and 12-21 (module doc)
-MEASURED_CI = (0.937, 0.925)
+#: measured mean ratios H_mps / H_far (1 L, 2 L) over the twelve CI realisations of 12-19, 12-21, 4a86613 and
+#: 2784a24 (module doc)
+MEASURED_CI = (0.949, 0.933)
 MEASURED_FULL = (0.950, 0.940)
 
 
