@@ -25,6 +25,10 @@ Over four realisations (dt_max 1.0 / 0.95 / 1.05 / 0.9 ms, ``flume-nest sweep``,
 this test's run, to the bit): q at the crest 6.88e-3 / 6.32e-3 / 6.37e-3 / 6.63e-3, mean 6.55e-3 (sd 4 %),
 sim/EurOtop 1.20-1.30, sim/Goda 1.58-1.72.  2026-12-18 evening, the pressure stage at r_k (theta = 0, the default
 since): q at the crest 7.25e-3 m3/s/m (95 % 6.94e-3 ... 7.50e-3, 4 of 4 waves), sim/EurOtop 1.37, sim/Goda 1.82.
+2026-12-21 evening (neighbour list reused while it holds, PPE row sums in four partial sums: round-off-level
+changes, another realisation): q at the crest 7.75e-3 m3/s/m (95 % 7.13e-3 ... 8.38e-3, 4 of 4 waves), sim/EurOtop
+1.47, sim/Goda 1.94 -- 7 % above the 12-18 evening run, within two of the 4 % run-to-run standard deviation
+measured on 12-18.
 """
 
 from __future__ import annotations
