@@ -235,6 +235,7 @@ class MPSModel:
         self.ppe_unconverged = 0
         self.ptr = self.nbr = None
         self._x_built = self._z_built = None  # positions the neighbour list was built at
+        self._buf_j, self._buf_w = np.empty(0, np.uint32), np.empty(0)
         self.list_builds = 0
         self.pairs_n = self.pairs_l = None  # interaction lists at r_k (kernels/neighbours.interaction_list)
         self.stage_pairs_n = self.stage_pairs_l = None  # ... at the pressure stage's positions
@@ -304,11 +305,16 @@ class MPSModel:
         the particles' present positions, from the neighbour list; one list when the radii are equal.
         ``iptr_n``: the density radius's row pointers if the list was just built (build_list counts them)."""
         P = self.particles
+        if self._buf_j.shape[0] < self.nbr.shape[0]:  # scratch of interaction_list_into, kept between steps
+            m = int(1.25 * self.nbr.shape[0])
+            self._buf_j, self._buf_w = np.empty(m, np.uint32), np.empty(m)
+        bj, bw = self._buf_j, self._buf_w
         if iptr_n is None:
-            pn = kn.interaction_list(P.x, P.z, self.ptr, self.nbr, self.re_n)
+            pn = kn.interaction_list_into(P.x, P.z, self.ptr, self.nbr, self.re_n, bj, bw)
         else:
             pn = kn.interaction_fill(P.x, P.z, self.ptr, self.nbr, self.re_n, iptr_n)
-        pl = pn if self.re_l == self.re_n else kn.interaction_list(P.x, P.z, self.ptr, self.nbr, self.re_l)
+        pl = pn if self.re_l == self.re_n else kn.interaction_list_into(P.x, P.z, self.ptr, self.nbr, self.re_l,
+                                                                        bj, bw)
         return pn, pl
 
     def _resort(self):

@@ -143,49 +143,75 @@ def build_list(x, z, cell, order, cell_start, ncx, ncz, r_list, width, n_rows, r
     return ptr, nbr, dens, icnt.astype(np.uint32)
 
 
-@nb.njit(cache=True, parallel=True)
+@nb.njit(cache=True)
 def interaction_list(x, z, ptr, nbr, re):
     """The pairs of a neighbour list that interact at radius ``re``, with their weights (seed eq 15):
 
         j in inbr[iptr[i]:iptr[i+1]]  iff  j in nbr[ptr[i]:ptr[i+1]] and |r_j - r_i|^2 < re^2,
         iw[k] = w(|r_ij|) = re/|r_ij| - 1   (0 for a coincident pair),
 
-    in the order of the list it comes from.  The neighbour list carries a skin (about half its pairs lie
-    beyond r_e) so that it serves the whole step; the pair kernels of the stage at one set of positions
+    in the order of the list it comes from: (iptr, inbr, iw).  The neighbour list carries a skin (about half its
+    pairs lie beyond r_e) so that it serves for a while; the pair kernels of the stage at one set of positions
     (viscosity, number density and divergence, PPE matrix, pressure gradient) loop over this sub-list and take
     w from it instead of the square root and division per pair.  The weights are :func:`density.weight`'s
     values bit for bit, and the kernels keep their sums in list order, so their results are the same bits as
     over the full list (measured 2026-12-21 on the 0.02 m dam break at t = 0.09 s, one thread: 130 019 of
     272 582 listed pairs interact; corrected gradient 5.7 -> 2.5 ms, viscosity 3.3 -> 1.2 ms on the sub-list
     before w was stored; the kernels had computed each row's weights into a buffer, vectorised, since
-    2026-12-18).  Valid while the particles stay where they were when it was built (the model builds
-    it again after a move).  (Filling it inside :func:`build_list`'s distance pass was tried, same day: 8.0 ms
-    against 5.0 + 2.7 ms for the list and this pass, one thread -- not kept.)  Two passes (count, then fill the
-    packed rows) rather than one into a buffer laid out like the list and a packing copy: on the 0.01 m dam break
-    (t = 0.01 s) 7.0 against 16.5 ms with two threads, 10.4 against 19.7 with one -- the buffer's fresh pages
-    every step cost more than computing the distances twice."""
+    2026-12-18).  Valid while the particles stay where they were when it was built.  (Filling it inside
+    :func:`build_list`'s distance pass was tried, same day: 8.0 ms against 5.0 + 2.7 ms for the list and this
+    pass, one thread -- not kept.)
+
+    This allocates its scratch buffers; the model keeps them from step to step and calls
+    :func:`interaction_list_into`."""
+    m = nbr.shape[0]
+    return interaction_list_into(x, z, ptr, nbr, re, np.empty(m, np.uint32), np.empty(m, np.float64))
+
+
+@nb.njit(cache=True, parallel=True)
+def interaction_list_into(x, z, ptr, nbr, re, buf_j, buf_w):
+    """:func:`interaction_list` in one distance pass: each row's interacting pairs go to the same slots of the
+    scratch buffers ``buf_j``, ``buf_w`` (at least as long as ``nbr``) as the row has in the list, are counted,
+    and are then packed.  With buffers kept from step to step this beats counting first and filling second
+    (2026-12-21, 9 600 particles of a jittered lattice, 269 188 of 360 886 pairs interacting: 5.5 -> 4.1 ms with
+    one thread, 3.0-3.5 -> 2.1-2.9 ms with two, the same arrays); with buffers allocated every step it lost (on the
+    0.01 m dam break 16.5 against 7.0 ms with two threads: their fresh pages cost more than a second pass)."""
     n = ptr.shape[0] - 1
     re2 = re * re
     cnt = np.zeros(n + 1, np.int64)
     for i in nb.prange(n):
         xi = x[i]
         zi = z[i]
-        c = 0
+        q = np.int64(ptr[i])
+        c = q
         for k in range(ptr[i], ptr[i + 1]):
             j = nbr[k]
             dx = x[j] - xi
             dz = z[j] - zi
-            c += np.int64(dx * dx + dz * dz < re2)
-        cnt[i + 1] = c
+            r2 = dx * dx + dz * dz
+            if r2 < re2:
+                buf_j[c] = j
+                buf_w[c] = weight(np.sqrt(r2), re)
+                c += 1
+        cnt[i + 1] = c - q
     for i in range(n):
         cnt[i + 1] += cnt[i]
-    return interaction_fill(x, z, ptr, nbr, re, cnt.astype(np.uint32))
+    inbr = np.empty(cnt[n], np.uint32)
+    iw = np.empty(cnt[n], np.float64)
+    for i in nb.prange(n):
+        q = np.int64(ptr[i])
+        o = cnt[i]
+        for k in range(cnt[i + 1] - cnt[i]):
+            inbr[o + k] = buf_j[q + k]
+            iw[o + k] = buf_w[q + k]
+    return cnt.astype(np.uint32), inbr, iw
 
 
 @nb.njit(cache=True, parallel=True)
 def interaction_fill(x, z, ptr, nbr, re, iptr):
-    """The second pass of :func:`interaction_list`, given its row pointers ``iptr`` (the counts of pairs closer
-    than ``re``, summed: :func:`build_list` returns them for its density radius): (iptr, inbr, iw)."""
+    """The interaction list of :func:`interaction_list` given its row pointers ``iptr`` (the counts of pairs
+    closer than ``re``, summed: :func:`build_list` returns them for its density radius), filled straight into
+    the packed rows: (iptr, inbr, iw)."""
     n = ptr.shape[0] - 1
     re2 = re * re
     inbr = np.empty(iptr[n], np.uint32)

@@ -56,6 +56,20 @@ def test_neighbour_list_overflow_path_gives_the_same_list(cloud):
     assert np.array_equal(iptr, c["ire"][0])
 
 
+def test_interaction_list_into_kept_buffers_equals_the_fill_pass(cloud):
+    """One pass into scratch buffers kept between calls (longer than the list, holding an earlier list's pairs)
+    gives the same arrays, bit for bit, as the fill pass with build_list's counts."""
+    c = cloud
+    m = len(c["nbr"])
+    bj = np.full(m + 100, 7, np.uint32)
+    bw = np.full(m + 100, -1.0)
+    kn.interaction_list_into(c["x"], c["z"], c["ptr"], c["nbr"], RL, bj, bw)  # leave another radius's pairs
+    got = kn.interaction_list_into(c["x"], c["z"], c["ptr"], c["nbr"], RE, bj, bw)
+    want = kn.interaction_fill(c["x"], c["z"], c["ptr"], c["nbr"], RE, c["ire"][0])
+    for g, w in zip(got, want):
+        assert g.dtype == w.dtype and np.array_equal(g, w)
+
+
 def test_neighbour_list_rows_beyond_n_rows_are_empty(cloud):
     c = cloud
     k = len(c["x"]) // 2
