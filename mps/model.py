@@ -55,7 +55,8 @@ DIM = 2
 # (2026-12-21 evening; before, a new list every step).  CI nest (flexible wall, one thread, first 1 s of near
 # field, 607 steps): 84 lists instead of 607 (the re-sort every 10 steps caps the reuse), near field 24.6 -> 21.4 s
 # (neighbours 5.9 -> 3.4 s); 0.02 m dam break (first 0.3 s): the front moves ~0.2 d0 per step, a list every ~2
-# steps, and the interaction lists' count pass then eats the saving (12.8 / 14.9 s before, 13.2 / 14.5 s after).
+# steps, and the interaction lists' count pass then ate the saving (12.8 / 14.9 s before, 13.2 / 14.5 s after;
+# since 8ecc30e that pass is gone: kernels/neighbours.interaction_list_into).
 SKIN = 0.5
 CELL_REACH = 2  # background cells of r_list / CELL_REACH; the neighbour scan covers CELL_REACH cells each side
 

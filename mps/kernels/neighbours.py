@@ -143,6 +143,24 @@ def build_list(x, z, cell, order, cell_start, ncx, ncz, r_list, width, n_rows, r
     return ptr, nbr, dens, icnt.astype(np.uint32)
 
 
+@nb.njit(cache=True, inline="always")
+def _interacting_row(i, x, z, ptr, nbr, re, re2, out_j, out_w, q):
+    """Row i's pairs closer than re (re2 = re^2), in list order, with their weights (seed eq 15), written to
+    out_j[q:], out_w[q:]; returns the slot after the last one written."""
+    xi = x[i]
+    zi = z[i]
+    for k in range(ptr[i], ptr[i + 1]):
+        j = nbr[k]
+        dx = x[j] - xi
+        dz = z[j] - zi
+        r2 = dx * dx + dz * dz
+        if r2 < re2:
+            out_j[q] = j
+            out_w[q] = weight(np.sqrt(r2), re)
+            q += 1
+    return q
+
+
 @nb.njit(cache=True)
 def interaction_list(x, z, ptr, nbr, re):
     """The pairs of a neighbour list that interact at radius ``re``, with their weights (seed eq 15):
@@ -180,20 +198,8 @@ def interaction_list_into(x, z, ptr, nbr, re, buf_j, buf_w):
     re2 = re * re
     cnt = np.zeros(n + 1, np.int64)
     for i in nb.prange(n):
-        xi = x[i]
-        zi = z[i]
         q = np.int64(ptr[i])
-        c = q
-        for k in range(ptr[i], ptr[i + 1]):
-            j = nbr[k]
-            dx = x[j] - xi
-            dz = z[j] - zi
-            r2 = dx * dx + dz * dz
-            if r2 < re2:
-                buf_j[c] = j
-                buf_w[c] = weight(np.sqrt(r2), re)
-                c += 1
-        cnt[i + 1] = c - q
+        cnt[i + 1] = _interacting_row(i, x, z, ptr, nbr, re, re2, buf_j, buf_w, q) - q
     for i in range(n):
         cnt[i + 1] += cnt[i]
     inbr = np.empty(cnt[n], np.uint32)
@@ -217,18 +223,7 @@ def interaction_fill(x, z, ptr, nbr, re, iptr):
     inbr = np.empty(iptr[n], np.uint32)
     iw = np.empty(iptr[n], np.float64)
     for i in nb.prange(n):
-        xi = x[i]
-        zi = z[i]
-        q = np.int64(iptr[i])
-        for k in range(ptr[i], ptr[i + 1]):
-            j = nbr[k]
-            dx = x[j] - xi
-            dz = z[j] - zi
-            r2 = dx * dx + dz * dz
-            if r2 < re2:
-                inbr[q] = j
-                iw[q] = weight(np.sqrt(r2), re)
-                q += 1
+        _interacting_row(i, x, z, ptr, nbr, re, re2, inbr, iw, np.int64(iptr[i]))
     return iptr, inbr, iw
 
 
