@@ -22,7 +22,9 @@ One step (seed eqs 2-13):
    and restores the state of the last good step.
 
 dt follows the Courant condition of eq 12, dt = min(alpha_dt d0 / u_max, dt_max), also bounded by the viscous
-limit 0.125 d0^2/nu and by alpha_dt d0 / sqrt(g H) (H: height of the initial water).  Isolated particles
+limit 0.125 d0^2/nu and by alpha_dt times the period of the shortest surface wave the lattice carries
+(wavelength 2 d0, deep water: T_s = 2 sqrt(pi d0 / g)), so that omega dt <= 2 pi alpha_dt < 2, the stability limit
+of the symplectic gravity-pressure update, whatever dt_max a scene sets (README "Time step").  Isolated particles
 (no neighbour inside r_e) have empty interaction sums, so they move ballistically under gravity (seed §2.3.3) until they meet water again.
 """
 
@@ -154,14 +156,15 @@ class MPSModel:
         self.n_fluid0 = int(np.count_nonzero(P.kind == FLUID))
         if self.n_fluid0 == 0:
             raise ValueError("near_field: the fluid regions contain no particle")
-        # Courant bound with the long-wave celerity sqrt(g H) of the initial water (H = its height): still
-        # or slow water still carries surface waves, and a dt set by the particle speed alone lets a fine
-        # lattice (d0 = L/80 in the dam break) push particles through the floor before they move
-        zf = P.z[P.kind == FLUID]
+        # the shortest surface wave of the lattice (wavelength 2 d0, omega^2 = g pi / d0) resolved by
+        # 1 / alpha_dt steps per period (module doc).  Until 2026-12-21 dt was bounded by alpha_dt d0 / sqrt(g H)
+        # instead (the long-wave celerity of the initial water: 1.65 ms in the CI nest); that bound went in on
+        # 12-12 after the dam break at d0 = L/80 had pushed particles through the floor at dt = 1 ms, which the
+        # code since (wall guard, pressure stage at r_k) no longer does, and it cost the wave cases up to 3x in
+        # steps for nothing measurable (README "Time step")
         g = opt.fluid.gravity_m_s2
-        self.celerity = float(np.sqrt(g * (zf.max() - zf.min() + d0))) if g > 0 else 0.0
-        if self.celerity > 0:
-            self.dt_max = min(self.dt_max, self.courant * d0 / self.celerity)
+        if g > 0:
+            self.dt_max = min(self.dt_max, self.courant * 2.0 * np.sqrt(np.pi * d0 / g))
 
         self.escape_bounds = escape_bounds(opt.domain, d0)
 

@@ -176,9 +176,12 @@ class Shifting(_Strict):
 
 
 class Numerics(_Strict):
-    courant: float = Field(0.2, gt=0, le=0.25, description="alpha_dt of seed eq 12 (max 0.25: the "
-                                                           "neighbour list skin assumes it)")
-    dt_max_s: float = Field(1.0e-3, gt=0, description="upper bound of dt (seed eq 12)")
+    courant: float = Field(0.2, gt=0, le=0.25, description="alpha_dt of seed eq 12: dt <= alpha_dt d0 / max|u|, "
+                                                           "and <= alpha_dt times the period of the shortest "
+                                                           "surface wave 2 sqrt(pi d0 / g) (max 0.25: not "
+                                                           "tested above)")
+    dt_max_s: float = Field(1.0e-3, gt=0, description="upper bound of dt (seed eq 12); in slow water (waves) it "
+                                                      "is what sets dt")
     dt_min_s: float = Field(1.0e-7, gt=0, description="a run whose dt falls below this stops")
     re_density: float = Field(3.1, gt=1, le=5, description="r_e / d0 for number density and gradient")
     re_laplacian: float = Field(3.1, gt=1, le=5, description="r_e / d0 for the Laplacian (viscosity, PPE)")

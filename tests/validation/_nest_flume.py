@@ -20,16 +20,19 @@ its flux); the flexible wall moves with the Nwogu profile (within ~1 % of Airy's
 far-field height, less what the MPS loses at its resolution.
 
 Sizes: ``CI`` (default suite): h = 0.15 m, T = 0.7 s (kh = 1.39, L = 0.676 m), H = 28 mm at the section,
-d0 = 0.01 m (h/d0 = 15, L/d0 = 68, H/d0 = 2.8), dt_max 2e-3 s, a 3.2 m flume, 3 933 MPS steps per run (~70 s);
-``FULL`` (``-m long``): the same waves at d0 = 0.0075 m (h/d0 = 20, L/d0 = 90) -- a resolution step, the CI
-case already being the issue's statement (2 L); 5 243 steps per run (~3.5 min).
+d0 = 0.01 m (h/d0 = 15, L/d0 = 68, H/d0 = 2.8), dt_max 4e-3 s (175 steps per period), a 3.2 m flume, ~1 620 MPS
+steps per run (~70 s on one thread); ``FULL`` (``-m long``): the same waves at d0 = 0.0075 m (h/d0 = 20, L/d0 =
+90) -- a resolution step, the CI case already being the issue's statement (2 L); ~1 670 steps per run (~2 min).
+Until 2026-12-21 both ran at dt 1.65 / 1.24 ms, the celerity bound alpha_dt d0 / sqrt(g H) the model had then
+(3 933 / 5 243 steps); at 4 ms the three CI realisations gave the same heights within their scatter (the
+measured levels in test_coupling_nest_mps.py and test_coupling_nest_mps_piston_biesel.py; README "Time step").
 
 Realisations (since 2026-12-19): one run is one chaotic realisation of the particle field, and at CI size a
 3-period window at one gauge scatters by sd 0.02-0.04 from run to run (five runs per kind and setting,
 2026-12-19: flexible 0.86-0.97 at 1 L, 0.90-1.01 at 2 L).  ``realisations`` therefore runs each kind at the three
-``REALISATIONS_DT_MAX``; they do not bind (the celerity bound holds dt at 1.65 ms: 3 933 steps in every run), but
-the near field's end time t_end + 2 dt_max sets the stroke's time span and so its resampling grid: the same
-physics with inputs different at round-off level.  The tests judge the mean of the three ratios.
+``REALISATIONS_DT_MAX`` (3.9 / 4.0 / 4.1 ms; they set dt, except where the particle-speed Courant bound
+alpha_dt d0 / max|u| binds for a few steps): the same physics with a step 2.5 % apart, which is enough to give
+another realisation.  The tests judge the mean of the three ratios.
 """
 
 from __future__ import annotations
@@ -175,13 +178,13 @@ def report(fl: Flume, kind: str, r: dict) -> str:
     return line
 
 
-CI = Flume("ci", h=0.15, T=0.7, Hw=0.03, d0=0.01, flume=3.2, dt_max=2e-3, n_periods=3)
-FULL = Flume("full", h=0.15, T=0.7, Hw=0.03, d0=0.0075, flume=3.2, dt_max=2e-3, n_periods=3)
+CI = Flume("ci", h=0.15, T=0.7, Hw=0.03, d0=0.01, flume=3.2, dt_max=4e-3, n_periods=3)
+FULL = Flume("full", h=0.15, T=0.7, Hw=0.03, d0=0.0075, flume=3.2, dt_max=4e-3, n_periods=3)
 
 
 
-#: dt_max values of the realisations (none binds at CI or FULL size: module doc)
-REALISATIONS_DT_MAX = (1.95e-3, 2.0e-3, 2.05e-3)
+#: dt_max values of the realisations (module doc)
+REALISATIONS_DT_MAX = (3.9e-3, 4.0e-3, 4.1e-3)
 
 
 def realisations(fl: Flume, kind: str, out_root: Path) -> dict:

@@ -31,9 +31,22 @@ in four partial sums (2784a24; a fresh clone's ``.ci/run`` with ``-rP``):
            CI piston, piston_correction biesel  1 L 0.966 (0.935, 0.962, 1.002), 2 L 0.958 (0.921, 0.968, 0.986)
   2784a24  CI flexible 1 L 0.905 (0.886, 0.910, 0.920), 2 L 0.962 (0.933, 0.947, 1.006)
            CI piston, piston_correction biesel  1 L 0.955 (0.968, 0.952, 0.945), 2 L 0.923 (0.925, 0.942, 0.901)
-MEASURED_CI since: the means of the twelve realisations of the four sets (flexible 0.912 / 0.951, sd of one run
+MEASURED_CI then: the means of the twelve realisations of the four sets (flexible 0.912 / 0.951, sd of one run
 0.027 / 0.031; Biesel piston 0.949 / 0.933, sd 0.027 / 0.025); the flux-matched piston's CI runs are behind
 ``-m long`` since (its module doc).
+Re-measured 2026-12-21 night at dt_max 4 ms after the model dropped the celerity bound alpha_dt d0 / sqrt(g H)
+(README "Time step"; before, that bound held dt at 1.65 ms in CI and 1.24 ms in FULL): ~1 620 steps per CI run
+instead of 3 933, ~70 s on one thread instead of ~150 (two runs at a time, idle box).  Two sets of three (dt_max
+3.9 / 4.0 / 4.1 ms, the realisations the tests run, and 3.85 / 3.95 / 4.05 ms; one thread, ``_nest_flume.realisations``):
+  CI   flexible 1 L 0.950 (0.952, 0.973, 0.926), 2 L 0.960 (1.024, 0.922, 0.935)
+                1 L 0.960 (0.984, 0.936, 0.960), 2 L 0.948 (0.937, 0.942, 0.965)
+  CI   piston, piston_correction biesel  1 L 0.946 (0.946, 0.957, 0.936), 2 L 0.930 (0.937, 0.916, 0.938)
+                                         1 L 0.947 (0.961, 0.952, 0.928), 2 L 0.966 (0.961, 0.978, 0.958)
+  FULL flexible 1 L 0.989 (0.995, 0.993, 0.977), 2 L 0.946 (0.954, 0.973, 0.911)
+  FULL piston, piston_correction biesel  1 L 0.940 (0.955, 0.943, 0.923), 2 L 0.981 (0.963, 0.951, 1.030)
+Over the six CI runs flexible 0.955 / 0.954 (sd of one run 0.022 / 0.037), Biesel piston 0.947 / 0.948 (sd 0.013 /
+0.022): the same or higher than at 1.65 ms (flexible at 1 L by 0.04, about three standard errors: fewer
+projections of the lattice's divergence error, less noise).  MEASURED_CI / MEASURED_FULL since: these means.
 
 Which is closer: the flexible wall, at both gauges in the mean and in every single realisation at 2 L but one
 (dt_max 2.1 ms: 0.904 against the piston's 0.940).  Why: the flux-matched piston feeds only the depth mean of the
@@ -134,10 +147,10 @@ pytest.importorskip("mps.model")
 from _nest_flume import guard, kind_fixtures  # noqa: E402
 
 
-#: measured mean ratios H_mps / H_far (1 L, 2 L) over the twelve CI realisations of 12-19, 12-21, 4a86613 and
-#: 2784a24 (module doc); _nest_flume.guard sits 0.05 below
-MEASURED_CI = (0.912, 0.951)
-MEASURED_FULL = (0.947, 0.984)
+#: measured mean ratios H_mps / H_far (1 L, 2 L) over the six CI realisations at dt_max 3.85-4.1 ms and the three
+#: FULL ones (module doc, 2026-12-21 night); _nest_flume.guard sits 0.05 below
+MEASURED_CI = (0.955, 0.954)
+MEASURED_FULL = (0.989, 0.946)
 
 
 ci, full = kind_fixtures("flexible")

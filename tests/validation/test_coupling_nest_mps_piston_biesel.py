@@ -21,7 +21,10 @@ farthest at both gauges; between the flexible wall and the Biesel piston the ord
 difference, ~0.02, is about one standard error of the six-run means).
 Re-measured 2026-12-21 evening after the neighbour-list reuse (4a86613) and the PPE row sums (2784a24), round-off
 changes (numbers in test_coupling_nest_mps.py's module doc): CI 1 L 0.966 / 0.955, 2 L 0.958 / 0.923 -- met; over
-the twelve realisations of the four sets 0.949 / 0.933 (the guard's level since), flexible 0.912 / 0.951.
+the twelve realisations of the four sets 0.949 / 0.933 (the guard's level then), flexible 0.912 / 0.951.
+Re-measured 2026-12-21 night at dt_max 4 ms, the model's celerity bound dropped (README "Time step"; the single
+runs in test_coupling_nest_mps.py's module doc): over six CI realisations 1 L 0.947, 2 L 0.948 (flexible 0.955 /
+0.954) -- met; FULL (three) 0.940 / 0.981 (flexible 0.989 / 0.946).  The guard's levels since.
 """
 
 from __future__ import annotations
@@ -34,10 +37,10 @@ pytest.importorskip("mps.model")
 from _nest_flume import guard, kind_fixtures  # noqa: E402
 
 
-#: measured mean ratios H_mps / H_far (1 L, 2 L) over the twelve CI realisations of 12-19, 12-21, 4a86613 and
-#: 2784a24 (module doc)
-MEASURED_CI = (0.949, 0.933)
-MEASURED_FULL = (0.950, 0.940)
+#: measured mean ratios H_mps / H_far (1 L, 2 L) over the six CI realisations at dt_max 3.85-4.1 ms and the three
+#: FULL ones (module doc)
+MEASURED_CI = (0.947, 0.948)
+MEASURED_FULL = (0.940, 0.981)
 
 
 ci, full = kind_fixtures("piston_biesel")
