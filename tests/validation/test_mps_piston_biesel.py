@@ -172,9 +172,10 @@ _RESULTS: dict[tuple[float, int], tuple[float, float]] = {}  # one run per case 
 
 #: realisations per case: dt_max values [s].  The CI case runs three and is judged by their mean: at H = 1.5 d0 one
 #: realisation scatters by a few per cent (0.928-0.964 over four runs of the theta = 0 code), which would flip a
-#: strict verdict on every round-off change.  At h = 0.05 m, d0 = 3.3 mm the celerity bound 0.2 d0 / sqrt(g h) =
-#: 0.95 ms sets dt; 0.90 and 0.925 ms bind instead -- a 5 % smaller step, negligible for the symplectic pressure
-#: stage (no time-step damping), enough to give another realisation.  The long cases run once (1e-3 s).
+#: strict verdict on every round-off change.  Until 2026-12-21 the model's celerity bound 0.2 d0 / sqrt(g H) =
+#: 0.92-0.95 ms set dt at h = 0.05 m, d0 = 3.3 mm, and 0.90 and 0.925 ms bound instead -- steps 2.5 % apart,
+#: negligible for the symplectic pressure stage (no time-step damping), enough to give another realisation; since
+#: (the bound dropped, README "Time step") all three set dt.  The long cases run once (1e-3 s).
 REALISATIONS_DT_MAX: dict[tuple[float, int], tuple[float, ...]] = {(2.0, 15): (0.90e-3, 0.925e-3, 0.95e-3)}
 
 
