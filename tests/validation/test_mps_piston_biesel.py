@@ -175,7 +175,9 @@ _RESULTS: dict[tuple[float, int], tuple[float, float]] = {}  # one run per case 
 #: strict verdict on every round-off change.  Until 2026-12-21 the model's celerity bound 0.2 d0 / sqrt(g H) =
 #: 0.92-0.95 ms set dt at h = 0.05 m, d0 = 3.3 mm, and 0.90 and 0.925 ms bound instead -- steps 2.5 % apart,
 #: negligible for the symplectic pressure stage (no time-step damping), enough to give another realisation; since
-#: (the bound dropped, README "Time step") all three set dt.  The long cases run once (1e-3 s).
+#: (the bound dropped, README "Time step") all three set dt.  A longer step does not pay here: at dt_max 1.85 / 1.9 /
+#: 1.95 / 2.0 ms (2026-12-21 night, one thread) the ratio was 0.907 / 0.922 / 0.898 / 0.861 (mean 0.897 against
+#: 0.933; ~27 s per run instead of ~55).  The long cases run once (1e-3 s).
 REALISATIONS_DT_MAX: dict[tuple[float, int], tuple[float, ...]] = {(2.0, 15): (0.90e-3, 0.925e-3, 0.95e-3)}
 
 
