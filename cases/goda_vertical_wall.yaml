@@ -54,8 +54,10 @@
 #   q at the crest 7.25e-3 m3/s/m (95 % 6.94e-3 ... 7.50e-3, 4 of 4 waves), 1.37 x EurOtop, 1.82 x Goda; apron end
 #   6.4e-3.  The wave now reaches the wall with less loss, and the simulated q moves further above both formulas.
 #
-# dt: keep the default dt_max 1e-3 s.  At 2 / 2.5 / 3.9 / 4 ms (2026-12-21) three of four runs lost a fluid particle
-# under the retreating paddle's foot (t = 8.5 / 3.9 / 3.0 s; README "Time step").
+# dt: the default dt_max 1e-3 s.  At 2 / 2.5 / 3.9 / 4 ms (2026-12-21) three of four runs lost a fluid particle
+# under the retreating paddle's foot (t = 8.5 / 3.9 / 3.0 s); with the paddle guard since (README "Time step")
+# 2 / 3.9 / 4 ms run through in 210 / 149 / 149 s (two at a time, one thread each; 1 ms: 353 s) with q at the crest
+# 6.94e-3 / 7.00e-3 / 7.00e-3 m3/s/m against 7.75e-3 at 1 ms -- 10 % lower, not shown to be scatter, so 1 ms stays.
 # Expected run time: 3.5-6 min for the whole nest (far field ~5 s, near field 11 200 steps at dt = 1e-3 s) with
 # NUMBA_NUM_THREADS=1 while another job uses the other core.
 name: goda_vertical_wall

@@ -14,7 +14,8 @@ One step (seed eqs 2-13):
    with the selected source term and optional weak compressibility) solved by preconditioned CG;
 4. correction (eqs 6, 11, 13) with the selected gradient model, ending at r_{k+1} = r_k + dt u_{k+1} for every
    theta (moving walls at t + dt); particle shifting (kernels/shifting.py), particle collision and the wall
-   contact guard (kernels/wall_guard.py), each optional;
+   contact guard (kernels/wall_guard.py), each optional; with a wavemaker the wall guard brings the paddle guard
+   (kernels/paddle_guard.py: no fluid inside the moving wall or in the seam under it);
 5. after a good step: crossing counters, outflow removal (ids of recycled particles go to their inflow's pool),
    inflow columns past their opening become fluid with new columns behind (mps.inflow), and the particle ledger
    initial + inflow - outflow = current fluid, exactly;
@@ -46,6 +47,7 @@ from .kernels import neighbours as kn
 from .kernels import ppe as kp
 from .kernels import shifting as ks
 from .kernels import viscosity as kv
+from .kernels import paddle_guard as kpg
 from .kernels import wall_guard as kw
 from .kernels.density import lattice_constants, number_density
 from .kernels.kinds import DUMMY, FLUID
@@ -225,6 +227,9 @@ class MPSModel:
             if self.wavemaker is not None:
                 self.walls_to_place.append(self.wavemaker.place)
             self.walls_to_place += [lambda w=w: w.place(self.particles) for w in self.inflows]
+        # the paddle guard (kernels/paddle_guard.py) comes with the wall guard when there is a wavemaker
+        self.paddle_guard = self.wavemaker is not None and self.wall_guard is not None
+        self.paddle_guard_hits = 0  # fluid particles it put back in front of the paddle
         self.n_initial_particles = P.n
         self.next_pid = int(P.pid.max()) + 1
 
@@ -457,6 +462,9 @@ class MPSModel:
             nx, nz = kw.wall_normals(P.x, P.z, P.kind, self.ptr, self.nbr, 1.5 * self.d0)
             self.wall_guard_hits += kw.wall_guard(P.x, P.z, P.vx, P.vz, P.kind, self.ptr, self.nbr, nx, nz,
                                                   0.5 * self.d0, 0.25 * self.d0, self.wall_guard.restitution, dt)
+        if self.paddle_guard:
+            face, back, v_row, z0 = self.wavemaker.guard_rows()
+            self.paddle_guard_hits += kpg.paddle_guard(P.x, P.vx, P.z, P.kind, face, back, v_row, z0, self.d0)
         self.n_now = n_star
         tm["correction"] += _time.perf_counter() - c4
         self._check(dt)
@@ -577,6 +585,10 @@ class MPSModel:
         for w in self.inflows:
             ds.attrs[f"created_by_inflow_{w.name}"] = w.created
             ds.attrs[f"recycled_ids_inflow_{w.name}"] = w.reused_ids
+        if self.wall_guard is not None:
+            ds.attrs["wall_guard_hits"] = self.wall_guard_hits
+        if self.paddle_guard:
+            ds.attrs["paddle_guard_hits"] = self.paddle_guard_hits
         wm = self.wavemaker
         if wm is not None and wm.absorb and wm.t is not None:
             ds.attrs["absorption_drift_time_s"] = wm.tau

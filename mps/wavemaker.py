@@ -82,6 +82,20 @@ class MovingWall:
             if self.tau is None:
                 self.tau = 5.0 * mean_period(self.t, self.eta_target)
             self.vmax = float(np.abs(self.V).max()) if self.V.size else 0.0
+        # the paddle's lattice rows for kernels/paddle_guard.py: per row its face and back columns at rest and
+        # its layer (a row's particles share their rest height, so their layer)
+        d0 = model.d0
+        row = np.floor((self.z_rest - self.z_rest.min()) / d0 + 0.5).astype(np.int64)
+        self.row_z0 = float(self.z_rest.min())
+        nrow = int(row.max()) + 1 if row.size else 0
+        self.row_face = np.full(nrow, -np.inf)
+        self.row_back = np.full(nrow, np.inf)
+        np.maximum.at(self.row_face, row, self.x_rest)
+        np.minimum.at(self.row_back, row, self.x_rest)
+        self.row_layer = np.zeros(nrow, np.int64)
+        if self.t is not None:
+            self.row_layer[row] = self.layer
+        self._V_now = 0.0
 
     def dt_limit(self, courant_d0: float) -> float:
         return np.inf if self.t is None or self.vmax == 0 else courant_d0 / self.vmax
@@ -126,6 +140,7 @@ class MovingWall:
         P.vx[idx] = V[self.layer]
         self._X_new = X
         self._X_placed = X_now
+        self._V_now = V
 
     def place(self) -> None:
         """Put the paddle at the displacement of the last ``move`` (after a pressure stage at theta < 1)."""
@@ -134,6 +149,14 @@ class MovingWall:
         P = self._model_particles
         P.x[self._indices(P)] = self.x_rest + self._X_new[self.layer]
         self._X_placed = self._X_new
+
+    def guard_rows(self):
+        """(face, back, v, z0) of kernels/paddle_guard.paddle_guard for the paddle where it stands now."""
+        X = np.asarray(self._X_placed, np.float64)
+        V = np.asarray(self._V_now, np.float64)
+        X = np.full(len(self.row_layer), float(X)) if X.ndim == 0 else X[self.row_layer]
+        V = np.full(len(self.row_layer), float(V)) if V.ndim == 0 else V[self.row_layer]
+        return self.row_face + X, self.row_back + X, np.ascontiguousarray(V), self.row_z0
 
     @property
     def _model_particles(self):

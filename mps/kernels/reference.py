@@ -196,3 +196,17 @@ def predict_correct(x, z, vx, vz, ax, az, gx, gz, kind, dt, dt_over_rho, theta):
     du = np.where(f, -dt_over_rho * gx, 0.0), np.where(f, -dt_over_rho * gz, 0.0)
     move = [np.where(f, theta * dt * u + dt * d + (1 - theta) * dt * u, 0.0) for u, d in zip(us, du)]
     return x + move[0], z + move[1], us[0] + du[0], us[1] + du[1]
+
+
+def paddle_guard(x, vx, z, kind, face, back, v_row, z0, d0):
+    """kernels/paddle_guard.paddle_guard vectorised: new arrays (x, vx) and the number of particles moved."""
+    r = np.clip(np.floor((z - z0) / d0 + 0.5).astype(np.int64), 0, None)
+    above = r >= len(face)
+    r = np.minimum(r, len(face) - 1)
+    F, B, V = face[r], back[r], v_row[r]
+    inside = (kind == FLUID) & ~above & (x < F) & (x > B - 0.5 * d0)
+    front = inside & (x >= 0.5 * (F + B))
+    rear = inside & ~front
+    x2 = np.where(front, F + 0.5 * d0, np.where(rear, B - 0.5 * d0, x))
+    vx2 = np.where(front, np.maximum(vx, V), np.where(rear, np.minimum(vx, V), vx))
+    return x2, vx2, int(inside.sum())
