@@ -47,6 +47,9 @@ instead of 3 933, ~70 s on one thread instead of ~150 (two runs at a time, idle 
 Over the six CI runs flexible 0.955 / 0.954 (sd of one run 0.022 / 0.037), Biesel piston 0.947 / 0.948 (sd 0.013 /
 0.022): the same or higher than at 1.65 ms (flexible at 1 L by 0.04, about three standard errors: fewer
 projections of the lattice's divergence error, less noise).  MEASURED_CI / MEASURED_FULL since: these means.
+With the paddle guard (58ba832, mps/kernels/paddle_guard.py) the 4.1 ms realisation changed (the guard acted in
+it; the other two repeat to the bit): flexible 1 L 0.952 (was 0.926), 2 L 0.935; Biesel piston 0.918 / 0.942 (was
+0.936 / 0.938); set means flexible 0.959 / 0.960, Biesel piston 0.940 / 0.932 (fresh clone, .ci/run -rP).
 
 Which is closer: the flexible wall, at both gauges in the mean and in every single realisation at 2 L but one
 (dt_max 2.1 ms: 0.904 against the piston's 0.940).  Why: the flux-matched piston feeds only the depth mean of the
