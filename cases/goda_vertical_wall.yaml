@@ -25,7 +25,8 @@
 # water that reaches the end of the apron (x = 4.3 m) drops into the weir-type outflow `behind_apron` and is
 # removed and counted; spray above z = 1.5 m leaves through `above_domain`.  The paddle is 4 particle rows thick
 # so that the bed under its travel range is made of pressure-carrying wall particles (with a thicker paddle the
-# bed there becomes dummy particles and the water leaks under the retreating paddle: an escape at t ~ 1.7 s).
+# bed there becomes dummy particles and the water leaks under the retreating paddle: an escape at t ~ 1.7 s;
+# not reproduced on 2026-12-21: an 8-row paddle, box [-0.16, 0], ran 5 s at 1 ms clean, no guard acting)
 # Probes: overtopping counters on the crest line (seaward face x = 3.9 m) and at the apron end (x = 4.3 m), both
 # counting fluid above z = 0.29 m = the centre of the top wall row (only fluid over the crest can cross there;
 # a one-particle film on the crest sinks by ~d0/2 into the top row, a counter at 0.305 m would miss it); gauges

@@ -30,7 +30,9 @@ behind the marker, with its measured level.
 2026-12-21 night, dt_max 4 ms (the model's celerity bound dropped: README "Time step"), one set of three (3.9 / 4.0
 / 4.1 ms, one thread): 1 L 0.905 (0.946, 0.890, 0.881), 2 L 0.901 (0.965, 0.886, 0.851) -- still on the 10 % edge,
 a little above the 1.65 ms sets; the guard keeps their lower levels (one set of three, with a single run's sd of
-0.035-0.058 here, is too few to raise it).  The FULL size is not re-measured at 4 ms.
+0.035-0.058 here, is too few to raise it).  FULL at 4 ms (three realisations, with the paddle guard of 58ba832):
+1 L 0.907 (0.907, 0.939, 0.875), 2 L 0.901 (0.923, 0.894, 0.887) -- the 10 % target at 2 L met by 0.001, on the
+edge now at FULL size too (0.922 at 1.24 ms); its guard keeps the 1.24 ms level.
 """
 
 from __future__ import annotations
