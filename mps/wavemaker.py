@@ -85,8 +85,8 @@ class MovingWall:
         # the paddle's lattice rows for kernels/paddle_guard.py: per row its face and back columns at rest and
         # its layer (a row's particles share their rest height, so their layer)
         d0 = model.d0
-        row = np.floor((self.z_rest - self.z_rest.min()) / d0 + 0.5).astype(np.int64)
-        self.row_z0 = float(self.z_rest.min())
+        self.row_z0 = float(self.z_rest.min()) if self.z_rest.size else 0.0
+        row = np.floor((self.z_rest - self.row_z0) / d0 + 0.5).astype(np.int64)
         nrow = int(row.max()) + 1 if row.size else 0
         self.row_face = np.full(nrow, -np.inf)
         self.row_back = np.full(nrow, np.inf)
