@@ -44,10 +44,10 @@ from .kernels import explicit as kx
 from .kernels import gradient as kg
 from .kernels.gradient_corrected import gradient_corrected
 from .kernels import neighbours as kn
+from .kernels import paddle_guard as kpg
 from .kernels import ppe as kp
 from .kernels import shifting as ks
 from .kernels import viscosity as kv
-from .kernels import paddle_guard as kpg
 from .kernels import wall_guard as kw
 from .kernels.density import lattice_constants, number_density
 from .kernels.kinds import DUMMY, FLUID
