@@ -43,6 +43,13 @@ Which wave height and period the formulas get (column ``wave_basis`` of the tabl
   given to the formulas whatever the wave type (``wave_basis`` then says "given").
 The measured spectral Hm0 and T_m-1,0 stay in the table's ``Hm0_toe_m`` / ``Tm10_toe_s`` columns.
 
+A sweep's directory (``flume-nest sweep``: ``sweep.csv`` and members ``mNNN/``) gets the report of each
+member that ended ok, and in ``DIR/report`` the members pooled as one long record (:func:`make_sweep_report`,
+:func:`pool`): a 90 s storm window holds ~10 waves, far too few for a mean rate (EurOtop asks for ~1000), so a
+sweep over the far-field wavemaker's ``seed`` gives the waves in parallel, and the pooled q, its bootstrap over
+all the members' waves and the formulas at the energy-pooled Hm0 / T_m-1,0 answer for the sea state rather than
+for one window.  Members must share the structure (counters, toe depth, freeboard; else one-line error).
+
 Freeboard Rc: ``freeboard_m`` argument, else the counter's attribute ``freeboard_m``, else its
 ``crest_z_m`` minus the near field's still-water level.  Toe depth h: argument, else the far-field
 toe gauge's/section's h.  Seabed slope tan(theta): argument, else the mean slope of the far-field
@@ -64,7 +71,7 @@ import xarray as xr
 
 from coupling.formulas import G, eurotop2018_vertical, goda2009_vertical, spectral_parameters
 
-__all__ = ["make_report", "overtopping_rate", "OvertoppingRate", "regular_wave_height", "register_cli"]
+__all__ = ["make_report", "make_sweep_report", "analyse_run", "pool", "overtopping_rate", "OvertoppingRate", "regular_wave_height", "register_cli"]
 
 GAUGE_STD = "sea_surface_height_above_mean_sea_level"
 COUNTER_UNITS = "m3 m-1"
@@ -193,26 +200,47 @@ def _fmt(v, spec=".4g"):
     return format(v, spec)
 
 
-def make_report(out_dir: str | Path, *, toe: str | None = None, freeboard_m: float | None = None,
+@dataclass
+class RunAnalysis:
+    """What :func:`analyse_run` reads and derives from one run directory (the inputs of its report)."""
+
+    out_dir: Path
+    scene: dict
+    probes: xr.Dataset
+    far_probes: xr.Dataset | None
+    gauges: list
+    t_nf: np.ndarray  # near-field probe times [s]
+    t_end: float
+    t0: float  # far-field time of near-field t = 0
+    toe_name: str | None
+    Hm0: float | None  # spectral, at the toe, over the nest window
+    Tm10: float | None
+    basis: str  # "irregular", "regular" or "given (...)"
+    H_used: float | None  # height and period handed to the formulas
+    T_used: float | None
+    h_how: str
+    t_how: str
+    h_toe: float | None
+    slope: float | None
+    t_skip: float  # start of the q window [s, near-field time]
+    wave_T: float  # length of one "wave" of the bootstrap [s]
+    rows: list  # per counter: dict(counter, rate: OvertoppingRate, Rc, eurotop, goda)
+
+
+def _check_overrides(**values) -> None:
+    for key, v in values.items():
+        if v is not None and not (math.isfinite(v) and v > 0):
+            raise ValueError(f"{key}: must be > 0 (got {v})")
+
+
+def analyse_run(out_dir: str | Path, *, toe: str | None = None, freeboard_m: float | None = None,
                 toe_depth_m: float | None = None, seabed_slope: float | None = None,
                 hm0_m: float | None = None, tm10_s: float | None = None,
                 skip_s: float | None = None, wave_height_m: float | None = None,
-                period_s: float | None = None, regular: bool | None = None) -> list[Path]:
-    """Write plots and the overtopping table of the run in ``out_dir`` into ``out_dir/report``;
-    returns the files written.  Raises ValueError (one line) if the run holds no near-field
-    probes.nc or no overtopping counter.  Keyword arguments override what is read from the run:
-    ``hm0_m`` / ``tm10_s`` the spectral toe values; ``wave_height_m`` / ``period_s`` the height and
-    period given to the formulas; ``regular`` the wave type (None = from the scene's far-field
-    wavemaker, see the module docstring)."""
-    for key, v in (("wave_height_m", wave_height_m), ("period_s", period_s), ("hm0_m", hm0_m),
-                   ("tm10_s", tm10_s)):
-        if v is not None and not (math.isfinite(v) and v > 0):
-            raise ValueError(f"{key}: must be > 0 (got {v})")
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
+                period_s: float | None = None, regular: bool | None = None) -> RunAnalysis:
+    """Incident waves at the toe, q per counter with its interval and the formulas' q for the run in
+    ``out_dir`` (the keyword arguments as in :func:`make_report`); nothing is written."""
+    _check_overrides(wave_height_m=wave_height_m, period_s=period_s, hm0_m=hm0_m, tm10_s=tm10_s)
     out_dir = Path(out_dir)
     probes = _open(out_dir / "probes.nc")
     if probes is None:
@@ -308,7 +336,33 @@ def make_report(out_dir: str | Path, *, toe: str | None = None, freeboard_m: flo
             if slope is not None and 0 <= slope < 0.37:
                 gd = goda2009_vertical(H_used, h_toe, Rc, slope)
         rows.append(dict(counter=c, rate=rate, Rc=Rc, eurotop=eo, goda=gd))
+    return RunAnalysis(out_dir, scene, probes, far_probes, gauges, t_nf, t_end, t0, toe_name, Hm0, Tm10, basis,
+                       H_used, T_used, h_how, t_how, h_toe, slope, t_skip, wave_T, rows)
 
+
+def make_report(out_dir: str | Path, *, toe: str | None = None, freeboard_m: float | None = None,
+                toe_depth_m: float | None = None, seabed_slope: float | None = None,
+                hm0_m: float | None = None, tm10_s: float | None = None,
+                skip_s: float | None = None, wave_height_m: float | None = None,
+                period_s: float | None = None, regular: bool | None = None) -> list[Path]:
+    """Write plots and the overtopping table of the run in ``out_dir`` into ``out_dir/report``;
+    returns the files written.  Raises ValueError (one line) if the run holds no near-field
+    probes.nc or no overtopping counter.  Keyword arguments override what is read from the run:
+    ``hm0_m`` / ``tm10_s`` the spectral toe values; ``wave_height_m`` / ``period_s`` the height and
+    period given to the formulas; ``regular`` the wave type (None = from the scene's far-field
+    wavemaker, see the module docstring)."""
+    A = analyse_run(out_dir, toe=toe, freeboard_m=freeboard_m, toe_depth_m=toe_depth_m, seabed_slope=seabed_slope,
+                    hm0_m=hm0_m, tm10_s=tm10_s, skip_s=skip_s, wave_height_m=wave_height_m, period_s=period_s,
+                    regular=regular)
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    out_dir, scene, probes, far_probes, gauges = A.out_dir, A.scene, A.probes, A.far_probes, A.gauges
+    t_nf, t_end, t0, toe_name, rows = A.t_nf, A.t_end, A.t0, A.toe_name, A.rows
+    Hm0, Tm10, basis, H_used, T_used, h_how, t_how = A.Hm0, A.Tm10, A.basis, A.H_used, A.T_used, A.h_how, A.t_how
+    h_toe, slope, t_skip, wave_T = A.h_toe, A.slope, A.t_skip, A.wave_T
     rdir = out_dir / "report"
     rdir.mkdir(parents=True, exist_ok=True)
     written: list[Path] = []
@@ -431,10 +485,209 @@ def make_report(out_dir: str | Path, *, toe: str | None = None, freeboard_m: flo
     return written
 
 
+# ------------------------------------------------------------------ pooled over a sweep's members
+#: members whose structure differs by more than this (toe depth, freeboard) are not pooled
+POOL_TOL = 1e-6
+
+
+def sweep_members(sweep_dir: str | Path) -> tuple[list[Path], list[str]]:
+    """(run directories of the members that ended ok, notes on the others) from ``sweep_dir/sweep.csv``."""
+    sweep_dir = Path(sweep_dir)
+    table = sweep_dir / "sweep.csv"
+    with open(table, newline="") as f:
+        recs = list(csv.DictReader(f))
+    if not recs or "member" not in recs[0] or "status" not in recs[0]:
+        raise ValueError(f"{table}: not a flume-nest sweep table (no member / status columns)")
+    ok = [sweep_dir / r["member"] for r in recs if r["status"] == "ok"]
+    skipped = [f"{r['member']}: {r['status']}" + (f" ({r['message']})" if r.get("message") else "")
+               for r in recs if r["status"] != "ok"]
+    if not ok:
+        raise ValueError(f"{table}: no member ended ok ({'; '.join(skipped)})")
+    return ok, skipped
+
+
+def pool(analyses: list[RunAnalysis], n_boot: int = 2000, seed: int = 0) -> list[dict]:
+    """Per counter, the members pooled as one long record: q = sum of the members' window volumes / sum of their
+    window lengths; 95 % interval by a bootstrap over all members' waves (each wave a (volume, length) pair, q* =
+    sum v* / sum T*); incident waves pooled by energy: Hm0 = sqrt(sum w Hm0_i^2 / sum w), T_m-1,0 = sum w Hm0_i^2
+    T_i / sum w Hm0_i^2 (w = window length; for regular waves plain means of H and T), and the formulas evaluated
+    at these.  Raises ValueError when the members differ in structure (counters, toe depth, freeboard): pool
+    realisations (seeds, dt), not designs."""
+    first = analyses[0]
+    names = [r["counter"] for r in first.rows]
+    for a in analyses[1:]:
+        if [r["counter"] for r in a.rows] != names:
+            raise ValueError(f"{a.out_dir}: counters {[r['counter'] for r in a.rows]} differ from {first.out_dir}'s "
+                             f"{names}: pool members of the same structure")
+        if (a.h_toe is None) != (first.h_toe is None) or (
+                a.h_toe is not None and abs(a.h_toe - first.h_toe) > POOL_TOL * max(1.0, abs(first.h_toe))):
+            raise ValueError(f"{a.out_dir}: toe depth {a.h_toe} m differs from {first.out_dir}'s {first.h_toe} m: "
+                             "pool members of the same structure")
+    w = np.array([a.t_end for a in analyses], dtype=float)
+    bases = sorted({a.basis for a in analyses})
+    if len(bases) > 1:
+        raise ValueError(f"the members' wave bases differ ({', '.join(bases)}): give --regular or --irregular")
+    regular = "irregular" not in bases[0]
+
+    def pooled_HT(Hs, Ts):
+        if any(v is None for v in (*Hs, *Ts)):
+            return None, None
+        H, T = np.array(Hs, float), np.array(Ts, float)
+        if regular:
+            return float(np.sum(w * H) / w.sum()), float(np.sum(w * T) / w.sum())
+        e = w * H**2
+        return float(np.sqrt(e.sum() / w.sum())), float(np.sum(e * T) / e.sum())
+
+    H_used, T_used = pooled_HT([a.H_used for a in analyses], [a.T_used for a in analyses])
+    Hm0, Tm10 = pooled_HT([a.Hm0 for a in analyses], [a.Tm10 for a in analyses])
+    h_toe = first.h_toe
+    slopes = [a.slope for a in analyses if a.slope is not None]
+    slope = float(np.mean(slopes)) if len(slopes) == len(analyses) else None
+    rng = np.random.default_rng(seed)
+    out = []
+    for k, name in enumerate(names):
+        Rcs = [a.rows[k]["Rc"] for a in analyses]
+        if any(R is None for R in Rcs) and not all(R is None for R in Rcs):
+            raise ValueError(f"counter {name}: a freeboard in some members only: give --freeboard")
+        Rc = Rcs[0]
+        for a, R in zip(analyses, Rcs):
+            if R is not None and abs(R - Rc) > POOL_TOL * max(1.0, abs(Rc)):
+                raise ValueError(f"{a.out_dir}: counter {name}: freeboard {R:g} m differs from {first.out_dir}'s "
+                                 f"{Rc:g} m: pool members of the same structure")
+        vols, lens = [], []
+        V = T = 0.0
+        n_waves = n_ot = 0
+        for a in analyses:
+            rt = a.rows[k]["rate"]
+            V += rt.volume_m3_m
+            T += rt.t_to_s - rt.t_from_s
+            n_waves += rt.n_waves
+            n_ot += rt.n_overtopping
+            if rt.per_wave_m3_m.size:
+                vols.append(rt.per_wave_m3_m)
+                lens.append(np.full(rt.per_wave_m3_m.size, rt.wave_period_s))
+            else:  # too short to split: the whole window as one sample
+                vols.append(np.array([rt.volume_m3_m]))
+                lens.append(np.array([rt.t_to_s - rt.t_from_s]))
+        v, L = np.concatenate(vols), np.concatenate(lens)
+        if v.size >= 2:
+            pick = rng.integers(0, v.size, size=(n_boot, v.size))
+            lo, hi = np.quantile(v[pick].sum(axis=1) / L[pick].sum(axis=1), [0.025, 0.975])
+        else:
+            lo = hi = float("nan")
+        eo = gd = None
+        if H_used and T_used and h_toe and Rc is not None:
+            eo = eurotop2018_vertical(H_used, T_used, h_toe, Rc)
+            if slope is not None and 0 <= slope < 0.37:
+                gd = goda2009_vertical(H_used, h_toe, Rc, slope)
+        member_eo = [a.rows[k]["eurotop"].q_m3_s_m for a in analyses if a.rows[k]["eurotop"] is not None]
+        out.append(dict(counter=name, Rc=Rc, q=V / T, q_low=float(lo), q_high=float(hi), n_waves=n_waves,
+                        n_overtopping=n_ot, window_s=T, Hm0=Hm0, Tm10=Tm10, H_used=H_used, T_used=T_used, h_toe=h_toe,
+                        slope=slope, eurotop=eo, goda=gd,
+                        member_eurotop_mean=float(np.mean(member_eo)) if len(member_eo) == len(analyses) else None))
+    return out
+
+
+def make_sweep_report(sweep_dir: str | Path, **kw) -> list[Path]:
+    """``flume-nest report SWEEP_DIR``: the report of each member that ended ok (``mNNN/report``, as
+    :func:`make_report`), and in ``SWEEP_DIR/report`` the members pooled (:func:`pool`): ``summary.md``,
+    ``summary.csv`` (one ``pooled`` row per counter, then one row per member and counter) and
+    ``overtopping.png`` (each member's cumulative volume over its q window).  Keyword arguments as for
+    :func:`make_report`, applied to every member."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    sweep_dir = Path(sweep_dir)
+    dirs, skipped = sweep_members(sweep_dir)
+    written: list[Path] = []
+    analyses = []
+    for d in dirs:
+        written += make_report(d, **kw)
+        analyses.append(analyse_run(d, **kw))
+    pooled = pool(analyses)
+    rdir = sweep_dir / "report"
+    rdir.mkdir(parents=True, exist_ok=True)
+
+    fig, axs = plt.subplots(len(pooled), 1, figsize=(8, 3 * len(pooled)), squeeze=False)
+    for ax, pr in zip(axs[:, 0], pooled):
+        k = [r["counter"] for r in analyses[0].rows].index(pr["counter"])
+        for a in analyses:
+            rt = a.rows[k]["rate"]
+            m = (a.t_nf >= rt.t_from_s) & (a.t_nf <= rt.t_to_s)
+            V = a.probes[pr["counter"]].values
+            ax.plot(a.t_nf[m], V[m] - np.interp(rt.t_from_s, a.t_nf, V), lw=0.9, label=a.out_dir.name)
+        ax.set_title(f"{pr['counter']}: pooled q = {pr['q']:.3g} m³/s/m over {pr['n_waves']} waves", fontsize=9)
+        ax.set_ylabel("volume since window start [m³/m]")
+        ax.legend(fontsize=7, ncol=4)
+    axs[-1, 0].set_xlabel("near-field time t [s]")
+    fig.tight_layout()
+    p = rdir / "overtopping.png"
+    fig.savefig(p, dpi=120)
+    plt.close(fig)
+    written.append(p)
+
+    hdr = ["member", "counter", "Hm0_toe_m", "Tm10_toe_s", "H_formula_m", "T_formula_s", "toe_depth_m",
+           "seabed_slope", "freeboard_Rc_m", "q_sim_m3_s_m", "q_sim_low", "q_sim_high", "waves", "overtopping_waves",
+           "q_eurotop_m3_s_m", "eurotop_branch", "q_goda2009_m3_s_m", "ratio_sim_eurotop", "ratio_sim_goda"]
+
+    def ratio(q, f):
+        return q / f.q_m3_s_m if f is not None and f.q_m3_s_m > 0 else None
+
+    table = []
+    for pr in pooled:
+        eo, gd = pr["eurotop"], pr["goda"]
+        table.append(["pooled", pr["counter"], pr["Hm0"], pr["Tm10"], pr["H_used"], pr["T_used"], pr["h_toe"],
+                      pr["slope"], pr["Rc"], pr["q"], pr["q_low"], pr["q_high"], pr["n_waves"], pr["n_overtopping"],
+                      eo.q_m3_s_m if eo else None, f"{eo.branch} ({eo.equation})" if eo else "n/a",
+                      gd.q_m3_s_m if gd else None, ratio(pr["q"], eo), ratio(pr["q"], gd)])
+    for a in analyses:
+        for r in a.rows:
+            rt, eo, gd = r["rate"], r["eurotop"], r["goda"]
+            table.append([a.out_dir.name, r["counter"], a.Hm0, a.Tm10, a.H_used, a.T_used, a.h_toe, a.slope, r["Rc"],
+                          rt.q_m3_s_m, rt.q_low, rt.q_high, rt.n_waves, rt.n_overtopping,
+                          eo.q_m3_s_m if eo else None, f"{eo.branch} ({eo.equation})" if eo else "n/a",
+                          gd.q_m3_s_m if gd else None, ratio(rt.q_m3_s_m, eo), ratio(rt.q_m3_s_m, gd)])
+    p = rdir / "summary.csv"
+    with open(p, "w", newline="") as f:
+        cw = csv.writer(f)
+        cw.writerow(hdr)
+        for row in table:
+            cw.writerow(["" if v is None else v for v in row])
+    written.append(p)
+
+    name = analyses[0].scene.get("name", sweep_dir.name)
+    pr0 = pooled[0]
+    lines = [f"# Overtopping report, {len(analyses)} members pooled: {name}", "",
+             f"Members: {', '.join(a.out_dir.name for a in analyses)} (one long record: the windows' volumes and "
+             "lengths summed; interval: 95 % bootstrap over all members' waves).",
+             f"Incident waves pooled by energy: Hm0 = {_fmt(pr0['Hm0'])} m, T_m-1,0 = {_fmt(pr0['Tm10'])} s; formulas "
+             f"at H = {_fmt(pr0['H_used'])} m, T = {_fmt(pr0['T_used'])} s ({analyses[0].basis}), toe depth h = "
+             f"{_fmt(pr0['h_toe'])} m, seabed slope tan θ = {_fmt(pr0['slope'])}.", "",
+             "| counter | Rc [m] | q sim [m³/s/m] | 95 % interval | overtopping waves | EurOtop 2018 [m³/s/m] | branch | "
+             "Goda 2009 [m³/s/m] | sim/EurOtop | sim/Goda | members' EurOtop, mean |",
+             "|---|---|---|---|---|---|---|---|---|---|---|"]
+    for pr, row in zip(pooled, table):
+        lines.append(f"| {pr['counter']} | {_fmt(pr['Rc'])} | {_fmt(pr['q'], '.3e')} | {_fmt(pr['q_low'], '.3e')} … "
+                     f"{_fmt(pr['q_high'], '.3e')} | {pr['n_overtopping']} / {pr['n_waves']} | {_fmt(row[14], '.3e')} "
+                     f"| {row[15]} | {_fmt(row[16], '.3e')} | {_fmt(row[17], '.3g')} | {_fmt(row[18], '.3g')} | "
+                     f"{_fmt(pr['member_eurotop_mean'], '.3e')} |")
+    lines += ["", "Per member: summary.csv and mNNN/report/summary.md."]
+    if skipped:
+        lines += ["", "Not pooled (did not end ok): " + "; ".join(skipped)]
+    p = rdir / "summary.md"
+    p.write_text("\n".join(lines) + "\n")
+    written.append(p)
+    return written
+
+
 # ------------------------------------------------------------------ CLI hook
 def _cmd_report(args) -> int:
+    d = Path(args.dir)
+    single = (d / "probes.nc").is_file() or not (d / "sweep.csv").is_file()
     try:
-        files = make_report(args.dir, toe=args.toe, freeboard_m=args.freeboard, toe_depth_m=args.toe_depth,
+        files = (make_report if single else make_sweep_report)(args.dir, toe=args.toe, freeboard_m=args.freeboard, toe_depth_m=args.toe_depth,
                             seabed_slope=args.slope, skip_s=args.skip, wave_height_m=args.wave_height,
                             period_s=args.period, regular=args.regular)
     except (ValueError, OSError) as exc:
@@ -448,7 +701,7 @@ def _cmd_report(args) -> int:
 def register_cli(subparsers: Any) -> None:
     """Add ``flume-nest report DIR`` to the CLI (called by coupling.cli.build_parser)."""
     p = subparsers.add_parser("report", help="plots and overtopping table (q vs EurOtop 2018 / Goda 2009) of a run")
-    p.add_argument("dir", metavar="DIR", help="a run's output directory")
+    p.add_argument("dir", metavar="DIR", help="a run's output directory, or a sweep's (its members pooled)")
     p.add_argument("--toe", default=None, help="far-field gauge (or section) at the toe; default 'toe' or the nest section")
     p.add_argument("--freeboard", type=float, default=None, help="crest freeboard Rc [m] (default: from the counter)")
     p.add_argument("--toe-depth", type=float, default=None, help="toe depth h [m] (default: far field)")

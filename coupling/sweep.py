@@ -14,10 +14,11 @@ A sweep over a harmless perturbation gives the spread; a sweep over a physical p
 Every member is checked before anything is written (one line naming the member's key and the problem, exit 2; DIR is
 not created).  Then DIR holds ``scenes/mNNN.yaml`` (the member's resolved scene, which ``flume-nest run`` takes
 again), ``mNNN/`` (that member's ``flume-nest run`` output: probes.nc, snapshots, ..., ``flume-nest report mNNN``
-works on it) and ``sweep.csv`` (member, the varied values, status ``ok | diverged | bad input | failed | pending``,
-exit code, wall seconds, the last stderr line), rewritten as each member ends, so an interrupted sweep keeps its
-record.  DIR must be new or empty (a sweep never replaces results).  Exit code 0 when every member ended ``ok``,
-3 otherwise, 2 on bad input, 130 when interrupted.
+works on it; ``flume-nest report DIR`` reports every member and pools them, coupling.report.make_sweep_report)
+and ``sweep.csv`` (member, the varied values, status ``ok | diverged | bad input | failed | pending``, exit code,
+wall seconds, the last stderr line), rewritten as each member ends, so an interrupted sweep keeps its record.
+DIR must be new or empty (a sweep never replaces results).  Exit code 0 when every member ended ``ok``, 3
+otherwise, 2 on bad input, 130 when interrupted.
 
 ``--workers N`` (default: the core count, at most the member count) runs N members at once in a
 ``distributed.LocalCluster`` of N single-threaded worker processes, each member with ``NUMBA_NUM_THREADS`` = cores /

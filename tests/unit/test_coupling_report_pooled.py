@@ -1,0 +1,124 @@
+"""The pooled report of a sweep (coupling.report.make_sweep_report / pool) on synthetic member runs."""
+
+from __future__ import annotations
+
+import csv
+
+import numpy as np
+import pytest
+import xarray as xr
+
+from coupling.cli import main
+from coupling.formulas import eurotop2018_vertical
+from coupling.report import analyse_run, make_sweep_report, pool
+from test_coupling_report import _write_run
+
+
+def _member(root, name, per_wave, toe_scale=1.0, crest=None):
+    d = root / name
+    d.mkdir(parents=True)
+    _write_run(d, per_wave)
+    if toe_scale != 1.0:  # another sea state at the toe: the far-field record scaled
+        f = d / "far_field" / "probes.nc"
+        with xr.open_dataset(f) as ds:
+            ds = ds.load()
+        ds["eta"] = ds["eta"] * toe_scale
+        ds.to_netcdf(f)
+    if crest is not None:  # another structure: the counter's crest moved
+        f = d / "probes.nc"
+        with xr.open_dataset(f) as ds:
+            ds = ds.load()
+        ds["crest"].attrs["crest_z_m"] = crest
+        ds.to_netcdf(f)
+    return d
+
+
+def _sweep_table(root, statuses):
+    with open(root / "sweep.csv", "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(["member", "far_field.wavemaker.seed", "status", "exit_code", "wall_s", "message"])
+        for k, st in enumerate(statuses):
+            w.writerow([f"m{k:03d}", k + 1, st, 0 if st == "ok" else 2, 1.0, "" if st == "ok" else "stroke too long"])
+
+
+def test_pool_is_one_long_record(tmp_path):
+    a = _member(tmp_path, "m000", np.where(np.arange(37) % 3 == 0, 2e-4, 0.0))
+    b = _member(tmp_path, "m001", np.where(np.arange(37) % 2 == 0, 5e-4, 0.0), toe_scale=1.5)
+    A, B = analyse_run(a), analyse_run(b)
+    (p,) = pool([A, B])
+    ra, rb = A.rows[0]["rate"], B.rows[0]["rate"]
+    windows = (ra.t_to_s - ra.t_from_s) + (rb.t_to_s - rb.t_from_s)
+    assert p["q"] == pytest.approx((ra.volume_m3_m + rb.volume_m3_m) / windows, rel=1e-12)
+    assert min(ra.q_m3_s_m, rb.q_m3_s_m) < p["q"] < max(ra.q_m3_s_m, rb.q_m3_s_m)
+    assert p["n_waves"] == ra.n_waves + rb.n_waves and p["n_overtopping"] == ra.n_overtopping + rb.n_overtopping
+    assert p["q_low"] < p["q"] < p["q_high"]
+    # energy pooling over equal windows: Hm0^2 averaged, T_m-1,0 weighted by the members' energy
+    assert B.Hm0 == pytest.approx(1.5 * A.Hm0, rel=1e-9)
+    assert p["Hm0"] == pytest.approx(np.sqrt((A.Hm0**2 + B.Hm0**2) / 2), rel=1e-12)
+    assert p["Tm10"] == pytest.approx((A.Hm0**2 * A.Tm10 + B.Hm0**2 * B.Tm10) / (A.Hm0**2 + B.Hm0**2), rel=1e-12)
+    eo = eurotop2018_vertical(p["H_used"], p["T_used"], p["h_toe"], p["Rc"])
+    assert p["eurotop"].q_m3_s_m == pytest.approx(eo.q_m3_s_m, rel=1e-12)
+    assert p["member_eurotop_mean"] == pytest.approx(
+        (A.rows[0]["eurotop"].q_m3_s_m + B.rows[0]["eurotop"].q_m3_s_m) / 2, rel=1e-12)
+
+
+def test_pool_of_one_member_is_its_report(tmp_path):
+    a = _member(tmp_path, "m000", np.where(np.arange(37) % 4 == 1, 3e-4, 0.0))
+    A = analyse_run(a)
+    (p,) = pool([A])
+    r = A.rows[0]
+    assert p["q"] == pytest.approx(r["rate"].q_m3_s_m, rel=1e-12)
+    assert p["Hm0"] == pytest.approx(A.Hm0, rel=1e-12) and p["Tm10"] == pytest.approx(A.Tm10, rel=1e-12)
+    assert p["eurotop"].q_m3_s_m == pytest.approx(r["eurotop"].q_m3_s_m, rel=1e-12)
+
+
+def _steady(d, q):
+    """Overwrite the member's counter with a steady rate: V = q t."""
+    f = d / "probes.nc"
+    with xr.open_dataset(f) as ds:
+        ds = ds.load()
+    ds["crest"].values[:] = q * ds["time"].values
+    ds.to_netcdf(f)
+
+
+def test_pool_of_steady_overtopping_has_no_spread(tmp_path):
+    a = _member(tmp_path, "m000", np.zeros(37))
+    b = _member(tmp_path, "m001", np.zeros(37), toe_scale=1.2)
+    _steady(a, 1e-4)
+    _steady(b, 1e-4)
+    (p,) = pool([analyse_run(a), analyse_run(b)])
+    assert p["q"] == pytest.approx(1e-4, rel=1e-9)
+    assert p["q_low"] == pytest.approx(p["q"], rel=1e-6) and p["q_high"] == pytest.approx(p["q"], rel=1e-6)
+
+
+def test_members_of_different_structure_are_not_pooled(tmp_path):
+    a = _member(tmp_path, "m000", np.full(37, 1e-4))
+    b = _member(tmp_path, "m001", np.full(37, 1e-4), crest=0.2)
+    with pytest.raises(ValueError, match="counter crest: freeboard .* differs"):
+        pool([analyse_run(a), analyse_run(b)])
+
+
+def test_sweep_report_and_cli(tmp_path, capsys):
+    _member(tmp_path, "m000", np.where(np.arange(37) % 3 == 0, 2e-4, 0.0))
+    _member(tmp_path, "m001", np.where(np.arange(37) % 2 == 0, 1e-4, 0.0), toe_scale=0.8)
+    _sweep_table(tmp_path, ["ok", "ok", "bad input"])  # m002 never ran
+    assert main(["report", str(tmp_path)]) == 0
+    out = capsys.readouterr().out
+    for f in ("m000/report/summary.md", "m001/report/summary.md", "report/summary.md", "report/summary.csv",
+              "report/overtopping.png"):
+        assert str(tmp_path / f) in out and (tmp_path / f).stat().st_size > 0
+    md = (tmp_path / "report" / "summary.md").read_text()
+    assert "2 members pooled" in md and "m002: bad input (stroke too long)" in md
+    rows = list(csv.DictReader(open(tmp_path / "report" / "summary.csv")))
+    assert [r["member"] for r in rows] == ["pooled", "m000", "m001"]
+    assert int(rows[0]["waves"]) == int(rows[1]["waves"]) + int(rows[2]["waves"])
+    files = make_sweep_report(tmp_path, freeboard_m=0.03)
+    assert float(next(csv.DictReader(open(files[-2])))["freeboard_Rc_m"]) == 0.03
+
+
+def test_sweep_report_without_a_finished_member(tmp_path, capsys):
+    _sweep_table(tmp_path, ["bad input", "diverged"])
+    assert main(["report", str(tmp_path)]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and "sweep.csv: no member ended ok" in err
+    assert not (tmp_path / "report").exists()
