@@ -103,7 +103,7 @@ near_field:
     region: {box_m: [-1.2, 0.0, 0.0, 10.8]}
     still_water_level_m: 5.4
     max_back_m: 5.0
-    max_forward_m: 5.0
+    max_forward_m: 6.0
   outflows:
     - name: drainage_weir
       region: {box_m: [63.0, 66.0, -2.0, 26.0]}
@@ -112,7 +112,7 @@ near_field:
   probes:
     - {kind: overtopping, name: q_crest, x_m: 48.0, crest_z_m: 6.75}
     - {kind: overtopping, name: q_apron_end, x_m: 63.0, crest_z_m: 6.45}
-    - {kind: gauge, name: g_paddle, x_m: 5.0, still_water_level_m: 5.4}
+    - {kind: gauge, name: g_paddle, x_m: 7.0, still_water_level_m: 5.4}
     - {kind: gauge, name: g_mid, x_m: 24.0, still_water_level_m: 5.4}
     - {kind: gauge, name: g_wall, x_m: 47.0, still_water_level_m: 5.4}
     - {kind: count, name: n_fluid}

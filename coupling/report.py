@@ -71,7 +71,8 @@ import xarray as xr
 
 from coupling.formulas import G, eurotop2018_vertical, goda2009_vertical, spectral_parameters
 
-__all__ = ["make_report", "make_sweep_report", "analyse_run", "pool", "overtopping_rate", "OvertoppingRate", "regular_wave_height", "register_cli"]
+__all__ = ["make_report", "make_sweep_report", "analyse_run", "pool", "overtopping_rate", "OvertoppingRate",
+           "regular_wave_height", "register_cli"]
 
 GAUGE_STD = "sea_surface_height_above_mean_sea_level"
 COUNTER_UNITS = "m3 m-1"
@@ -687,9 +688,9 @@ def _cmd_report(args) -> int:
     d = Path(args.dir)
     single = (d / "probes.nc").is_file() or not (d / "sweep.csv").is_file()
     try:
-        files = (make_report if single else make_sweep_report)(args.dir, toe=args.toe, freeboard_m=args.freeboard, toe_depth_m=args.toe_depth,
-                            seabed_slope=args.slope, skip_s=args.skip, wave_height_m=args.wave_height,
-                            period_s=args.period, regular=args.regular)
+        files = (make_report if single else make_sweep_report)(
+            args.dir, toe=args.toe, freeboard_m=args.freeboard, toe_depth_m=args.toe_depth, seabed_slope=args.slope,
+            skip_s=args.skip, wave_height_m=args.wave_height, period_s=args.period, regular=args.regular)
     except (ValueError, OSError) as exc:
         print(" ".join(str(exc).split()), file=sys.stderr)
         return 2
