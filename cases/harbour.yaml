@@ -14,13 +14,14 @@
 #
 # Nest: flexible wall (one layer per particle row, 36 layers) driven by the Nwogu profile at `paddle`, far-field
 # t = 70 s = near-field t = 0 (the front and the far-field ramp have passed), 1 Tp cosine ramp, drift correction,
-# active absorption.  Stroke (drift-corrected): -4.09 ... +2.51 m, inside the paddle's room of 5 m either way.
+# active absorption.  Stroke (drift-corrected): -4.09 ... +2.51 m with seed 1; the paddle has 5 m of room behind and
+# 6 m in front (5 m until 2026-12-22: far-field seed 3 drives it 5.06 m forward, and the stroke check refused it).
 #
 # Near field (MPS, d0 = 0.3 m, 2 560 fluid particles, 3 517 in the solve): x = 0 at the paddle face, SWL at z = 5.4 m,
 # bed z = x/40 (staircase on the lattice) to the wall face at x = 48 m; the wall's crest at z = 6.9 m (on the lattice:
 # the crest face is exact, Rc = 1.5 m = 5 d0), apron to x = 63 m; spray above z = 25 m leaves through `above_domain`.
 # Counters (fluid above the centre of the top wall row): `q_crest` at the seaward face x = 48 m, `q_apron_end` at
-# x = 63 m (into the drainage weir).  Gauges 5 m from the paddle, mid-way, 1 m in front of the wall.  dt is capped at
+# x = 63 m (into the drainage weir).  Gauges 7 m from the paddle (5 m before the room grew), mid-way, 1 m in front of the wall.  dt is capped at
 # 6e-3 s (numerics.dt_max_s; the Courant limit 0.4 d0/|u| is ~6e-3 s at |u| = 20 m/s): 15 000 near-field steps.
 #
 # Expected q (coupling.formulas, toe Hm0 = 2.50 m, T_m-1,0 = 8.93 s, h = 4.2 m, tan(theta) = 1/40, Rc = 1.5 m):
@@ -56,6 +57,15 @@
 #   "Time step"): q_crest = 9.4e-2 (95 % 3.4e-2 ... 1.6e-1; 6 of 8 waves; 0.41 of EurOtop, 0.68 of Goda),
 #   q_apron_end = 5.1e-2; bit-identical at numerics.courant 0.2 and 0.4 (the particle-speed bound never binds:
 #   `flume-nest sweep cases/harbour.yaml --vary near_field.numerics.courant=0.2,0.4 --workers 2`, 720 s each).
+#   2026-12-22 (build of that day, another realisation of the same code: q_crest 7.0e-2, 6 of 8 waves, 0.35 of
+#   EurOtop, 0.58 of Goda at seed 1).  THE SEA STATE, eight 90 s windows (far-field seeds 1 ... 8, `flume-nest sweep
+#   cases/harbour.yaml --out DIR --vary far_field.wavemaker.seed=1,2,3,4,5,6,7,8 --workers 2`, 13.9 min for the
+#   eight, then `flume-nest report DIR --freeboard 1.5`, which pools the members): the windows' toe Hm0 ranges over
+#   1.80 ... 2.91 m (energy-pooled 2.33 m, T_m-1,0 9.31 s) and q_crest over 2.9e-2 ... 2.4e-1 m3/s/m (0.35 ... 0.93
+#   of each window's EurOtop).  Pooled, 58 waves, 40 overtopping: q_crest = 9.2e-2 m3/s/m (95 % bootstrap over the
+#   58 waves 6.1e-2 ... 1.26e-1), 0.55 of EurOtop 2018 (0.168 at the pooled Hm0 / T_m-1,0; branch impulsive) and
+#   0.97 of Goda 2009 (9.5e-2); q_apron_end 4.9e-2.  So one window's "0.35-0.47 of EurOtop" was partly the window:
+#   the sea state sits at ~0.55 of EurOtop and on Goda, still at d0 = 0.3 m (Hm0 = 8 d0).
 #
 # Run time (end to end, `flume-nest run cases/harbour.yaml --out DIR` or benchmarks/nest_harbour.py): idle box,
 # 2026-12-16: 132.5 s (far field 1.1 s, coupler 0.05 s, near field 130.7 s for 15 007 steps, 2.9e5 fluid
