@@ -352,9 +352,13 @@ def make_report(out_dir: str | Path, *, toe: str | None = None, freeboard_m: flo
     ``hm0_m`` / ``tm10_s`` the spectral toe values; ``wave_height_m`` / ``period_s`` the height and
     period given to the formulas; ``regular`` the wave type (None = from the scene's far-field
     wavemaker, see the module docstring)."""
-    A = analyse_run(out_dir, toe=toe, freeboard_m=freeboard_m, toe_depth_m=toe_depth_m, seabed_slope=seabed_slope,
-                    hm0_m=hm0_m, tm10_s=tm10_s, skip_s=skip_s, wave_height_m=wave_height_m, period_s=period_s,
-                    regular=regular)
+    return write_run_report(analyse_run(out_dir, toe=toe, freeboard_m=freeboard_m, toe_depth_m=toe_depth_m,
+                                        seabed_slope=seabed_slope, hm0_m=hm0_m, tm10_s=tm10_s, skip_s=skip_s,
+                                        wave_height_m=wave_height_m, period_s=period_s, regular=regular))
+
+
+def write_run_report(A: RunAnalysis) -> list[Path]:
+    """The plots and tables of :func:`make_report` from an analysis, into ``A.out_dir/report``."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -605,8 +609,8 @@ def make_sweep_report(sweep_dir: str | Path, **kw) -> list[Path]:
     written: list[Path] = []
     analyses = []
     for d in dirs:
-        written += make_report(d, **kw)
         analyses.append(analyse_run(d, **kw))
+        written += write_run_report(analyses[-1])
     pooled = pool(analyses)
     rdir = sweep_dir / "report"
     rdir.mkdir(parents=True, exist_ok=True)
