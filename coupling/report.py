@@ -610,8 +610,9 @@ def make_sweep_report(sweep_dir: str | Path, **kw) -> list[Path]:
     analyses = []
     for d in dirs:
         analyses.append(analyse_run(d, **kw))
-        written += write_run_report(analyses[-1])
-    pooled = pool(analyses)
+    pooled = pool(analyses)  # raises before anything is written if the members cannot be pooled
+    for a in analyses:
+        written += write_run_report(a)
     rdir = sweep_dir / "report"
     rdir.mkdir(parents=True, exist_ok=True)
 

@@ -116,6 +116,16 @@ def test_sweep_report_and_cli(tmp_path, capsys):
     assert float(next(csv.DictReader(open(files[-2])))["freeboard_Rc_m"]) == 0.03
 
 
+def test_sweep_of_different_structures_is_refused_before_writing(tmp_path, capsys):
+    _member(tmp_path, "m000", np.full(37, 1e-4))
+    _member(tmp_path, "m001", np.full(37, 1e-4), crest=0.2)
+    _sweep_table(tmp_path, ["ok", "ok"])
+    assert main(["report", str(tmp_path)]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and "freeboard" in err and "pool members of the same structure" in err
+    assert not any((tmp_path / m / "report").exists() for m in ("m000", "m001")) and not (tmp_path / "report").exists()
+
+
 def test_sweep_report_without_a_finished_member(tmp_path, capsys):
     _sweep_table(tmp_path, ["bad input", "diverged"])
     assert main(["report", str(tmp_path)]) == 2
