@@ -19,6 +19,14 @@
 # (clipped in 343 steps) q_crest was the same, 2.05e-3 (1.43e-3 ... 2.56e-3, 40 of 49): the clipping was not why
 # the irregular run sits low.  The regular case gives 1.33 of EurOtop at the same resolution; why the irregular
 # run sits lower is not separated (one realisation each).
+# 2026-12-22 (defaults of that day: Courant 0.4, dt_max-bound here), four far-field seeds (`flume-nest sweep
+# cases/goda_vertical_wall_irregular.yaml --out DIR --vary far_field.wavemaker.seed=1,2,3,4 --workers 2`, 14-16 min
+# each on one thread, then `flume-nest report DIR --freeboard 0.025 --skip 4.8`, which pools them): q_crest per seed
+# 2.08e-3 / 1.98e-3 / 2.09e-3 / 2.06e-3 m3/s/m (0.45-0.56 of its EurOtop, 0.69-0.80 of its Goda; seed 1 was 2.05e-3
+# on 12-19); pooled over 185 waves (136 overtopping) 2.05e-3 (95 % 1.75e-3 ... 2.40e-3) = 0.52 of EurOtop 2018
+# (3.95e-3 at the pooled toe Hm0 0.110 m, T_m-1,0 1.61 s) and 0.75 of Goda 2009 (2.74e-3); q_apron_end 1.99e-3.
+# The regular case sits at 1.47 of EurOtop (the formulas fed H = H1/3 = Hm0, Goda's laboratory practice): the
+# gap between the two is in the waves, not in one realisation.
 # Run time: 15-22 min end to end on 2 cores (2 numba threads) for the 80 s (22 min on 2026-12-19).
 #   flume-nest report DIR --freeboard 0.025 --skip 4.8
 #
