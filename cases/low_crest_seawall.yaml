@@ -55,6 +55,9 @@
 #   2026-12-19, no clamp of negative pressures (the default since; flume-nest run + report DIR --skip 5.7, 3 min on
 #   one thread): into the channel 9.8e-3 m3/s/m (95 % 9.2e-3 ... 1.07e-2, 4/4; drain 189 particles), over the crest
 #   9.8e-3 (1.30 of EurOtop, 1.63 of Goda), beyond the channel 0; ran through.
+#   2026-12-22 (Courant 0.4, the default since 12-21 night; `pytest -m long tests/validation/test_nest_low_crest.py`,
+#   both cases in 4.4 min on two workers): into the channel 9.1e-3 m3/s/m (95 % 5.8e-3 ... 1.2e-2, 4/4; drain 176
+#   particles), over the crest 9.5e-3 (1.26 of EurOtop, 1.58 of Goda), beyond the channel 0; ran through.
 # Expected run time: 15 200 near-field steps (dt = 1e-3 s); measured 8.1 min end to end (far field ~3 s) while the
 # box ran at load ~18 on 2 cores (this job got 44 % of a core, 209 s CPU); idle estimate 2-3.5 min.
 # Fine run (not done): particle_spacing_m 0.0125 (lattice-aligned, ~6 000 fluid particles; ~4-8x the cost).

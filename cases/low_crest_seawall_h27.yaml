@@ -30,6 +30,9 @@
 #   2026-12-19, no clamp of negative pressures (the default since; flume-nest run + report DIR --skip 5.7, 3 min on
 #   one thread): into the channel 4.6e-3 m3/s/m (95 % 3.7e-3 ... 6.1e-3, 4/4; drain 168 particles), over the crest
 #   3.7e-3 (0.25 of EurOtop's 1.5e-2, 0.27 of Goda), beyond 0; ran through.
+#   2026-12-22 (Courant 0.4, the default since 12-21 night; `pytest -m long tests/validation/test_nest_low_crest.py`):
+#   into the channel 4.1e-3 m3/s/m (95 % 3.6e-3 ... 5.8e-3, 4/4; drain 158 particles), over the crest 3.3e-3 (0.22
+#   of EurOtop, 0.24 of Goda), beyond 0; ran through -- case 2 still below case 1, as before.
 # Run time: 15 200 near-field steps; measured 10.2 min at load ~15 on 2 cores (35 % of a core, 215 s CPU); idle
 # estimate 2-4 min.
 name: low_crest_seawall_h27
