@@ -82,8 +82,8 @@ def test_front_starts_at_column_and_advances(front):
 
 
 @pytest.mark.xfail(strict=True, reason="issue 2 target 0.08 not met at d0 = L/40: measured 0.183 (a = 2.25 in) "
-                                       "and 0.161 (a = 1.125 in) without the clamp (0.168 / 0.157 with it, 0.162 / "
-                                       "0.148 at r*, 0.166 / 0.152 without shifting, 0.154 / 0.140 antisymmetric)")
+                                       "and 0.168 (a = 1.125 in) at Courant 0.4 (0.183 / 0.161 at 0.2; 0.168 / 0.157 "
+                                       "with the clamp, 0.162 / 0.148 at r*, 0.154 / 0.140 antisymmetric)")
 def test_front_rms_error_target(front):
     _, _, errs = front
     assert max(errs.values()) <= TARGET
