@@ -15,6 +15,11 @@ Two tests:
   ``long``.  Printed (``pytest -s``), not asserted: the simulated q beside EurOtop 2018 and Goda 2009
   for the far field's toe waves (no structure in the far field).  No accuracy is asserted: it has not
   been measured at a finer resolution than the default.
+* ``test_harbour_sea_state_pooled`` (``-m long``): the sea state of the README recipe on two far-field seeds
+  (``flume-nest sweep ... --vary far_field.wavemaker.seed=1,3``, seed 3 being the one that needs the paddle's
+  6 m of forward room, then ``flume-nest report SWEEP_DIR``).  Asserted: both members end ok, the pooled q is
+  the two windows' volumes over their summed lengths, read back from the members' probes.nc, and lies between
+  the members' q, the wave counts add up.  Printed: the pooled table (eight seeds: case header).
 """
 
 from __future__ import annotations
@@ -97,3 +102,30 @@ def test_harbour_full_cli(tmp_path):
           f"{float(r['q_goda2009_m3_s_m']):.3e}; sim/EurOtop {float(r['ratio_sim_eurotop']):.3g}, "
           f"sim/Goda {float(r['ratio_sim_goda']):.3g}")
     print((out / "report" / "summary.md").read_text())
+
+
+@pytest.mark.long
+def test_harbour_sea_state_pooled(tmp_path, capsys):
+    from coupling.cli import main
+
+    out = tmp_path / "sweep"
+    assert main(["sweep", str(CASE), "--out", str(out), "--vary", "far_field.wavemaker.seed=1,3",
+                 "--workers", "2"]) == 0
+    capsys.readouterr()
+    assert main(["report", str(out), "--freeboard", "1.5"]) == 0
+    rows = list(csv.DictReader(open(out / "report" / "summary.csv")))
+    crest = {r["member"]: r for r in rows if r["counter"] == "q_crest"}
+    assert set(crest) == {"pooled", "m000", "m001"}
+    vol = span = 0.0
+    for m in ("m000", "m001"):
+        with xr.open_dataset(out / m / "probes.nc") as ds:
+            t, V = ds.time.values.astype(float), ds["q_crest"].values.astype(float)
+        t_skip = max(9.0, 0.2 * t[-1])  # the report's default window start (nest ramp 9 s)
+        vol += np.interp(t[-1], t, V) - np.interp(t_skip, t, V)
+        span += t[-1] - t_skip
+    q = float(crest["pooled"]["q_sim_m3_s_m"])
+    assert q == pytest.approx(vol / span, rel=1e-9)
+    qs = sorted(float(crest[m]["q_sim_m3_s_m"]) for m in ("m000", "m001"))
+    assert qs[0] <= q <= qs[1]
+    assert int(crest["pooled"]["waves"]) == int(crest["m000"]["waves"]) + int(crest["m001"]["waves"])
+    print("\n" + (out / "report" / "summary.md").read_text())
