@@ -194,6 +194,11 @@ class GaugeProbe(_Strict):
     name: str
     x_m: float
     still_water_level_m: float = Field(0.0, description="elevation reported as z_surface - this")
+    method: Literal["surface", "column"] = Field(
+        "surface", description="surface: highest non-spray fluid particle within d0 of x, plus d0/2 (the default; "
+                               "any water, breaking included); column: the water column's volume per unit length "
+                               "under x, from a B-spline sum over the fluid particles (mps/probes.ColumnGauge: "
+                               "quieter, follows the mass, for unbroken waves; the strip must be wet at t = 0)")
 
 
 class PressureProbe(_Strict):

@@ -38,6 +38,52 @@ class Gauge:
         return float(P.z[sel].max() + 0.5 * self.d0 - self.swl)
 
 
+def bspline3(s: np.ndarray) -> np.ndarray:
+    """Cubic B-spline of unit spacing, support |s| < 2: phi(s) = 2/3 - s^2 + |s|^3/2 (|s| <= 1),
+    (2 - |s|)^3/6 (1 < |s| < 2).  Its shifts by whole numbers sum to 1 at every s (a partition of unity), so a
+    column of lattice particles weighted by phi((x_j - x)/d0) counts each of its rows exactly once, wherever x is."""
+    a = np.abs(s)
+    return np.where(a <= 1.0, 2.0 / 3.0 - a * a + 0.5 * a**3, np.where(a < 2.0, (2.0 - a) ** 3 / 6.0, 0.0))
+
+
+class ColumnGauge:
+    """Elevation from the volume of the water column under x (``method: column``):
+
+        D(x, t) = d0 * sum_j phi((x_j - x) / d0)        (fluid particles j, each of area d0^2; ``bspline3``)
+        eta(t)  = eta(0) + D(x, t) - D(x, 0)
+
+    with eta(0) the surface gauge's reading at t = 0 (the lattice's top row + d0/2, exactly the fluid region's top
+    for water at rest).  For an incompressible fluid with a single-valued surface this is the surface elevation;
+    for particles it averages the whole column of ~4 lattice columns instead of picking the top particle, so it
+    is quieter and does not depend on how the surface layer packs.  It counts spray and overhanging water as part
+    of the column (use the surface gauge where waves break) and needs water under x at t = 0."""
+
+    units = "m"
+    long_name = "free-surface elevation above still water (water-column volume)"
+    standard_name = "sea_surface_height_above_mean_sea_level"
+
+    def __init__(self, opt: GaugeProbe, model, index: int):
+        self.name = opt.name
+        self.x = opt.x_m
+        self.d0 = model.d0
+        self.depth0 = self._depth(model)
+        if self.depth0 <= 0.0:
+            raise ValueError(f"near_field.probes[{index}] ({opt.name}): a column gauge needs water under "
+                             f"x = {opt.x_m:g} m at t = 0")
+        self.eta0 = Gauge(opt, model).sample(model)
+        self.comment = ("eta(0) + D(t) - D(0), D = d0 sum_j phi((x_j - x)/d0) over the fluid particles (cubic "
+                        "B-spline phi, a partition of unity on the lattice): the water column's volume per unit "
+                        "length; spray and overhangs count as water")
+
+    def _depth(self, m) -> float:
+        P = m.particles
+        sel = (P.kind == FLUID) & (np.abs(P.x - self.x) < 2.0 * self.d0)
+        return float(self.d0 * bspline3((P.x[sel] - self.x) / self.d0).sum())
+
+    def sample(self, m) -> float:
+        return self.eta0 + self._depth(m) - self.depth0
+
+
 class Pressure:
     units = "Pa"
     long_name = "pressure"
@@ -126,4 +172,5 @@ _KINDS = {GaugeProbe: Gauge, PressureProbe: Pressure, FrontProbe: Front, CountPr
 
 
 def build_probes(options, model) -> list:
-    return [_KINDS[type(p)](p, model) for p in options]
+    return [ColumnGauge(p, model, k) if isinstance(p, GaugeProbe) and p.method == "column"
+            else _KINDS[type(p)](p, model) for k, p in enumerate(options)]

@@ -102,9 +102,10 @@ def piston_stroke(path, wave: Wave, S: float, duration_s: float, ramp_periods: f
 
 def flume(wave: Wave, d0: float, duration_s: float, stroke_file, gauges_m, x_toe: float,
           slope: float | None = 10.0, absorption: bool = False, stroke_room_m: float = 0.1,
-          probe_interval_s: float | None = None, dt_max_s: float = 1e-3) -> NearField:
+          probe_interval_s: float | None = None, dt_max_s: float = 1e-3, column_gauges: bool = False) -> NearField:
     """Flat flume, depth h, paddle face at x = 0, then a 1/slope beach from x_toe (or a vertical wall at
-    x_toe when ``slope`` is None)."""
+    x_toe when ``slope`` is None).  Gauges g0, g1, ... at ``gauges_m`` (surface method); with ``column_gauges``
+    also c0, c1, ... at the same x (``method: column``, mps/probes.ColumnGauge)."""
     h = wave.h
     top = 2.0 * h  # walls reach well above the crests
     thick = 6 * d0  # solid thickness > r_e + dummy rows
@@ -133,7 +134,9 @@ def flume(wave: Wave, d0: float, duration_s: float, stroke_file, gauges_m, x_toe
         # instead of escaping the domain and stopping the run; the count is in probes.nc attrs
         outflows=[dict(name="spray", region=dict(box_m=[-back - thick, x_end + thick, top, top + h]))],
         probes=[dict(kind="gauge", name=f"g{j}", x_m=float(x), still_water_level_m=h)
-                for j, x in enumerate(gauges_m)],
+                for j, x in enumerate(gauges_m)]
+        + [dict(kind="gauge", name=f"c{j}", x_m=float(x), still_water_level_m=h, method="column")
+           for j, x in enumerate(gauges_m) if column_gauges],
         probe_interval_s=probe_interval_s or wave.T / 40)
     return NearField.model_validate(opt)
 

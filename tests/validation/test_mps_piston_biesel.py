@@ -48,6 +48,23 @@ still NOT monotonic in d0 and still outside 5 % everywhere.)  Every target test 
 therefore ``xfail(strict=True)`` with the measured number, and a guard test holds the measured level
 (GUARD_MARGIN).  Wall times on the shared 2 cores were 15-45 min per case (300-600 ms per step, 10-20 MPS jobs
 running); alone, ~25 ms per 3 000-particle step, i.e. ~95 s for one CI run (three realisations since 2026-12-19: ~2 min on one thread).
+
+Column gauges (2026-12-22).  Every run also carries column gauges c0, c1, c2 at the same x (``method: column``,
+mps/probes.ColumnGauge: eta from the volume of the water column under x, a cubic B-spline sum over all fluid
+particles, instead of the top particle + d0/2), and the column reading has its own target, guard and MEASURED_COLUMN.
+The top-particle targets above are unchanged.  Why: at H = 1-2 d0 the two instruments differ by more than the
+5 % asked.  Paired on the same runs at 1 L (column minus surface, H/S over Biesel's), kh 2 h/d0 15: +0.072 / +0.022 /
++0.056 (dt_max 0.925 / 0.90 / 0.95 ms); kh 1: +0.120 / -0.020 (h/d0 10, dt_max 1 / 0.95 ms), +0.037 / +0.040 (15),
+-0.025 / +0.036 (20); kh 0.5: +0.110 / -0.003 (h/d0 10), +0.001 (15), +0.049 (20).  That is +0.038 on average, 10 of
+13 positive.  A script
+that reads eleven positions 0.5 ... 1.5 L in one window found the same: the mean number density of the column varies
+by ~0.1 % over a wave (incompressible to that level, so the column volume is the surface elevation), while the top
+particle sits 0.2 d0 below the column's level and follows ~0.94 of its amplitude (four runs).  With the column gauge the CI case
+(kh 2, h/d0 15, three realisations) reads 0.987 / 0.961 / 1.022 (dt_max 0.925 / 0.90 / 0.95 ms), mean 0.990: INSIDE 5 %.  The long cases (one run each
+at dt_max 1 ms) read 1.085 / 0.842 / 0.932 (kh 0.5, h/d0 10 / 15 / 20) and 0.955 / 0.953 / 0.872 (kh 1, h/d0 10 / 15 / 20):
+inside 5 % only at kh 1 h/d0 10 and 15, by a margin below one realisation's scatter (at dt_max 0.95 ms: kh 1 0.903 /
+0.939 / 0.932, kh 0.5 h/d0 10 0.927).  The old note below ("Gauge estimator", 12-18, theta = 1) saw the same sign on two runs and called it scatter;
+with eleven pairs it is a bias of the top-particle reading at these heights, not of the wave.
 """
 
 from __future__ import annotations
@@ -123,10 +140,18 @@ TARGET = 0.05
 # not close the gap at kh 2: the ratio falls as the amplitude grows.  At H/h 0.2 the wave keeps its height
 # (H(1.5 L)/H(0.5 L) 0.98 / 0.99 / 0.92) and is already 0.89-0.92 of Biesel at 0.5 L: the deficit is made at the
 # paddle, not on the way (not isolated further; the test keeps H/h 0.1, the linear regime Biesel describes)
-MEASURED: dict[tuple[float, int], float] = {(0.5, 10): 0.878, (0.5, 15): 0.889, (0.5, 20): 0.883, (0.5, 30): 0.958,
-                                             (1.0, 10): 0.816, (1.0, 15): 1.000, (1.0, 20): 0.908,
-                                             (2.0, 15): 0.933}
+# Re-measured 2026-12-22 (the column-gauge commit; the long cases one run each at dt_max 1 ms, one thread,
+# /tmp script around simulate): (0.5, 10) 0.975, (0.5, 15) 0.841, (0.5, 20) 0.883, (1.0, 10) 0.835, (1.0, 15) 0.916,
+# (1.0, 20) 0.897 (the 12-19 values were 0.878 / 0.889 / 0.883 / 0.816 / 1.000 / 0.908: new realisations since, of the
+# same +-0.05-0.1 scatter); (0.5, 30) not re-run (~32 min); (2.0, 15) 0.940 (0.939 / 0.915 / 0.966 at dt_max 0.90 / 0.925 /
+# 0.95 ms; 0.933 was the realisation measured on 12-19, before the dt changes of 12-21)
+MEASURED: dict[tuple[float, int], float] = {(0.5, 10): 0.975, (0.5, 15): 0.841, (0.5, 20): 0.883, (0.5, 30): 0.958,
+                                             (1.0, 10): 0.835, (1.0, 15): 0.916, (1.0, 20): 0.897,
+                                             (2.0, 15): 0.940}
 GUARD_MARGIN = 0.10
+# (kh, h/d0) -> the same runs' ratio at 1 L read by the column gauge c1 (module docstring, "Column gauges")
+MEASURED_COLUMN: dict[tuple[float, int], float] = {(1.0, 10): 0.955, (1.0, 15): 0.953, (1.0, 20): 0.872,
+                                                    (0.5, 10): 1.085, (2.0, 15): 0.990}
 
 
 def window(wave: Wave, x: float) -> tuple[float, float]:
@@ -143,17 +168,22 @@ def simulate(kh: float, R: int, tmpdir: str, dt_max_s: float = 1e-3):
     stroke = f"{tmpdir}/stroke_kh{kh}_R{R}.nc"
     piston_stroke(stroke, w, S, dur + w.T, ramp_periods=RAMP_PERIODS)
     xg = [f * w.L for f in GAUGES_L]
-    opt = flume(w, d0, dur, stroke, xg, x_toe=X_TOE_L[kh] * w.L, dt_max_s=dt_max_s)
+    opt = flume(w, d0, dur, stroke, xg, x_toe=X_TOE_L[kh] * w.L, dt_max_s=dt_max_s, column_gauges=True)
     ds, steps, wall, m = run(opt)
     t = ds.time.values
     HS = {f: fit_height(t, ds[f"g{j}"].values, w.omega, *window(w, x)) / S
           for j, (f, x) in enumerate(zip(GAUGES_L, xg))}
+    HC = {f: fit_height(t, ds[f"c{j}"].values, w.omega, *window(w, x)) / S
+          for j, (f, x) in enumerate(zip(GAUGES_L, xg))}
     ratio = HS[1.0] / w.HS
     damping = HS[1.5] / HS[0.5]
+    ratio_column = HC[1.0] / w.HS
     print(f"\nbiesel kh={kh:.2f} h/d0={R} dt_max={dt_max_s * 1e3:.3f} ms: H/S at 1 L = {HS[1.0]:.3f} (Biesel {w.HS:.3f}), ratio {ratio:.3f} "
           f"(error {100 * (ratio - 1):+.1f} %); H/S at 0.5 L {HS[0.5]:.3f}, 1.5 L {HS[1.5]:.3f}: "
-          f"H(1.5L)/H(0.5L) = {damping:.3f}; {m.particles.n} particles, {steps} steps, {wall:.0f} s wall")
-    return ratio, damping
+          f"H(1.5L)/H(0.5L) = {damping:.3f}; column gauges 0.5 / 1 / 1.5 L: "
+          f"{' / '.join(f'{HC[f] / w.HS:.3f}' for f in GAUGES_L)} of Biesel; "
+          f"{m.particles.n} particles, {steps} steps, {wall:.0f} s wall")
+    return ratio, damping, ratio_column
 
 
 def test_stroke_file_follows_the_contract(tmp_path):
@@ -173,7 +203,7 @@ def test_stroke_file_follows_the_contract(tmp_path):
     assert abs(X[-1]) < 1e-12  # the paddle ends where it started
 
 
-_RESULTS: dict[tuple[float, int], tuple[float, float]] = {}  # one run per case serves the target and the guard
+_RESULTS: dict[tuple[float, int], tuple[float, float, float]] = {}  # one run per case serves every test of it
 
 
 #: realisations per case: dt_max values [s].  The CI case runs three and is judged by their mean: at H = 1.5 d0 one
@@ -194,14 +224,21 @@ def _check(kh, R, tmp_path_factory):
         _RESULTS[(kh, R)] = tuple(float(np.mean(v)) for v in zip(*runs))
         if len(runs) > 1:
             print(f"biesel kh={kh:.2f} h/d0={R}: mean of {len(runs)} realisations: ratio {_RESULTS[(kh, R)][0]:.3f} "
-                  f"({', '.join(f'{r[0]:.3f}' for r in runs)}), H(1.5L)/H(0.5L) {_RESULTS[(kh, R)][1]:.3f}")
-    ratio, damping = _RESULTS[(kh, R)]
+                  f"({', '.join(f'{r[0]:.3f}' for r in runs)}), H(1.5L)/H(0.5L) {_RESULTS[(kh, R)][1]:.3f}; "
+                  f"column gauge {_RESULTS[(kh, R)][2]:.3f} ({', '.join(f'{r[2]:.3f}' for r in runs)})")
+    ratio, damping, _ = _RESULTS[(kh, R)]
     assert np.isfinite(ratio) and 0.0 < damping < 1.5
     return ratio
 
 
-def _xfail_if_missed(kh, R):
-    m = MEASURED.get((kh, R))
+def _ratio(kh, R, gauge, tmp_path_factory):
+    """The case's mean ratio at 1 L read by the surface gauge g1 or the column gauge c1."""
+    _check(kh, R, tmp_path_factory)
+    return _RESULTS[(kh, R)][0 if gauge == "surface" else 2]
+
+
+def _xfail_if_missed(kh, R, measured=None):
+    m = (MEASURED if measured is None else measured).get((kh, R))
     if m is not None and abs(m - 1) > TARGET:
         return [pytest.mark.xfail(strict=True, reason=f"measured ratio {m:.3f} at h/d0 = {R}: "
                                                       f"the 5 % target is missed")]
@@ -213,26 +250,32 @@ CI_CASES = [(2.0, 15)]
 LONG_CASES = [(0.5, 10), (0.5, 15), (0.5, 20), (0.5, 30), (1.0, 10), (1.0, 15), (1.0, 20)]  # (0.5, 30): ~32 min
 
 
-def _params(cases, long: bool):
+def _params(cases, long: bool, target: bool):
+    """Parameters (kh, R, gauge): both gauges; a column case only where it has been measured, a guard only where
+    the gauge's level is; targets xfail(strict) where the measured level misses."""
     out = []
-    for kh, R in cases:
-        marks = _xfail_if_missed(kh, R) + ([pytest.mark.long] if long else [])
-        out.append(pytest.param(kh, R, marks=marks, id=f"kh{kh}-R{R}"))
+    for gauge, measured in (("surface", MEASURED), ("column", MEASURED_COLUMN)):
+        for kh, R in cases:
+            if (kh, R) not in measured and (gauge == "column" or not target):
+                continue
+            marks = (_xfail_if_missed(kh, R, measured) if target else []) + ([pytest.mark.long] if long else [])
+            out.append(pytest.param(kh, R, gauge, marks=marks, id=f"kh{kh}-R{R}-{gauge}"))
     return out
 
 
-@pytest.mark.parametrize("kh, R", _params(CI_CASES, long=False))
-def test_piston_height_equals_biesel_ci(kh, R, tmp_path_factory):
-    assert _check(kh, R, tmp_path_factory) == pytest.approx(1.0, abs=TARGET)
+@pytest.mark.parametrize("kh, R, gauge", _params(CI_CASES, long=False, target=True))
+def test_piston_height_equals_biesel_ci(kh, R, gauge, tmp_path_factory):
+    assert _ratio(kh, R, gauge, tmp_path_factory) == pytest.approx(1.0, abs=TARGET)
 
 
-@pytest.mark.parametrize("kh, R", _params(LONG_CASES, long=True))
-def test_piston_height_equals_biesel(kh, R, tmp_path_factory):
-    assert _check(kh, R, tmp_path_factory) == pytest.approx(1.0, abs=TARGET)
+@pytest.mark.parametrize("kh, R, gauge", _params(LONG_CASES, long=True, target=True))
+def test_piston_height_equals_biesel(kh, R, gauge, tmp_path_factory):
+    assert _ratio(kh, R, gauge, tmp_path_factory) == pytest.approx(1.0, abs=TARGET)
 
 
-@pytest.mark.parametrize("kh, R", [pytest.param(kh, R, id=f"kh{kh}-R{R}", marks=[pytest.mark.long] if (kh, R) in LONG_CASES else [])
-                                   for kh, R in CI_CASES + LONG_CASES if (kh, R) in MEASURED])
-def test_piston_height_guard(kh, R, tmp_path_factory):
+@pytest.mark.parametrize("kh, R, gauge", _params(CI_CASES, long=False, target=False)
+                         + _params(LONG_CASES, long=True, target=False))
+def test_piston_height_guard(kh, R, gauge, tmp_path_factory):
     """Regression guard at the measured level (the target test above is xfail where it is missed)."""
-    assert _check(kh, R, tmp_path_factory) == pytest.approx(MEASURED[(kh, R)], abs=GUARD_MARGIN)
+    level = (MEASURED if gauge == "surface" else MEASURED_COLUMN)[(kh, R)]
+    assert _ratio(kh, R, gauge, tmp_path_factory) == pytest.approx(level, abs=GUARD_MARGIN)
