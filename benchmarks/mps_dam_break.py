@@ -89,7 +89,8 @@ def run(d0: float, sim_s: float, courant: float | None = None) -> None:
     print(f"particles={n} steps={steps} sim_s={sim:.4f} wall_s={wall:.2f} particle_steps_per_s={n * steps / wall:.4g} "
           f"wall_s_per_sim_s={wall / sim:.2f} front_rms_err={err:.4f}{note}")
     split = ", ".join(f"{k}={v:.2f}s ({100 * v / wall:.0f}%)" for k, v in m.timers.items())
-    print(f"  d0={d0} total particles={m.particles.n} mean dt={sim / steps:.3e} s, "
+    print(f"  d0={d0} total particles={m.particles.n} mean dt={sim / steps:.3e} s (shortest {m.min_dt:.2e} s at "
+          f"t = {m.min_dt_t:.3f} s; fastest fluid particle {m.max_speed:.3g} m/s at t = {m.max_speed_t:.3f} s), "
           f"PPE iterations/step={m.ppe_iterations / max(steps, 1):.1f}; split: {split}", flush=True)
 
 

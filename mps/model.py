@@ -242,6 +242,11 @@ class MPSModel:
         self.step_count = 0
         self.snapshot_interval = opt.snapshot_interval_s
         self.last_dt = 0.0
+        # extremes of the run, written to probes.nc's attributes: the fastest fluid particle at the start of a step
+        # (what set dt) and the shortest step, each with its time
+        self.max_speed, self.max_speed_t = 0.0, 0.0
+        self.min_dt, self.min_dt_t = np.inf, 0.0
+        self._vmax_step = 0.0
         self.timers = {"neighbours": 0.0, "explicit": 0.0, "ppe_assembly": 0.0, "ppe_solve": 0.0,
                        "correction": 0.0}
         self.ppe_iterations = 0
@@ -348,7 +353,7 @@ class MPSModel:
         return float(kx.max_speed(P.vx, P.vz, P.kind))
 
     def _dt(self) -> float:
-        vmax = self._max_fluid_speed()
+        vmax = self._vmax_step = self._max_fluid_speed()
         dt = self.dt_max if vmax == 0.0 else min(self.courant * self.d0 / vmax, self.dt_max)
         if self.wavemaker is not None:
             dt = min(dt, self.wavemaker.dt_limit(self.courant * self.d0))
@@ -368,6 +373,10 @@ class MPSModel:
         self.t = t0 + dt
         self.step_count += 1
         self.last_dt = dt
+        if dt < self.min_dt:
+            self.min_dt, self.min_dt_t = dt, t0
+        if self._vmax_step > self.max_speed:
+            self.max_speed, self.max_speed_t = self._vmax_step, t0
         self._after_step(backup)
         if self.step_count % self.sort_interval == 0:
             self._resort()
@@ -584,6 +593,9 @@ class MPSModel:
     def outputs(self) -> dict[str, xr.Dataset]:
         ds = self.probes_dataset()
         ds.attrs["fluid_particles_initial"] = self.n_fluid0
+        if self.step_count:
+            ds.attrs["max_fluid_speed_m_s"], ds.attrs["max_fluid_speed_time_s"] = self.max_speed, self.max_speed_t
+            ds.attrs["min_dt_s"], ds.attrs["min_dt_time_s"] = self.min_dt, self.min_dt_t
         for name, k in self.removed.items():
             ds.attrs[f"removed_by_outflow_{name}"] = k
         for w in self.inflows:

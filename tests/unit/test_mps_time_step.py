@@ -52,3 +52,22 @@ def test_surface_wave_bound_does_not_follow_the_courant_number(courant):
 def test_courant_above_the_tested_range_is_refused():
     with pytest.raises(ValueError, match="courant"):
         _tank(courant=0.6)
+
+
+def test_run_extremes_reach_probes_attributes():
+    """The fastest fluid particle (at the start of a step: what set dt) and the shortest step, each with its time."""
+    m = MPSModel(_tank(dt_max_s=1.0e-3))
+    assert "min_dt_s" not in m.outputs()["probes.nc"].attrs  # no step yet: nothing to report
+    f = np.flatnonzero(m.particles.kind == FLUID)
+    m.step()
+    m.step()
+    m.particles.vz[f[-1]] = 40.0  # a fast particle at the start of step 3 (t = 2 ms): it sets that step
+    t3 = m.t
+    m.step()
+    m.particles.vx[:] = 0.0  # slow again for step 4
+    m.particles.vz[:] = 0.0
+    m.step()
+    a = m.outputs()["probes.nc"].attrs
+    assert a["max_fluid_speed_m_s"] == pytest.approx(40.0) and a["max_fluid_speed_time_s"] == pytest.approx(t3)
+    assert a["min_dt_s"] == pytest.approx(0.4 * D0 / a["max_fluid_speed_m_s"], rel=1e-12)
+    assert a["min_dt_time_s"] == pytest.approx(t3)
