@@ -203,6 +203,12 @@ class MPSModel:
             self.gradient = corrected
         self.sound_speed = ps.weak_compressibility.sound_speed_m_s if ps.weak_compressibility else None
         self.clamp_negative = ps.clamp_negative
+        self.p_floor = None
+        if ps.tension_floor is not None and not ps.clamp_negative:
+            fz = P.z[P.kind == FLUID]
+            h0 = float(fz.max() - fz.min()) + d0 if fz.size else d0
+            self.p_floor = -ps.tension_floor * self.rho * opt.fluid.gravity_m_s2 * h0
+        self.tension_floor_hits = 0
         self.collision = opt.collision
         self.wall_guard = opt.wall_guard
         self.wall_guard_hits = 0  # fluid particles the wall guard turned back (kernels/wall_guard.py)
@@ -448,6 +454,11 @@ class MPSModel:
         kp.scatter_pressure(free, sol, P.p)
         if self.clamp_negative:
             np.maximum(P.p, 0.0, out=P.p)
+        elif self.p_floor is not None:
+            low = P.p < self.p_floor
+            if low.any():
+                self.tension_floor_hits += int(np.count_nonzero(low))
+                P.p[low] = self.p_floor
         c4 = _time.perf_counter()
         tm["ppe_solve"] += c4 - c3
 
@@ -601,6 +612,8 @@ class MPSModel:
         for w in self.inflows:
             ds.attrs[f"created_by_inflow_{w.name}"] = w.created
             ds.attrs[f"recycled_ids_inflow_{w.name}"] = w.reused_ids
+        if self.p_floor is not None:
+            ds.attrs["tension_floor_Pa"], ds.attrs["tension_floor_hits"] = self.p_floor, self.tension_floor_hits
         if self.wall_guard is not None:
             ds.attrs["wall_guard_hits"] = self.wall_guard_hits
         if self.paddle_guard:

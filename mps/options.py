@@ -123,6 +123,12 @@ class Pressure(_Strict):
         False, description="set negative pressures to zero after the solve (Koshizuka & Oka).  Off by default "
                            "since 2026-12-19: the clamp rectifies the small pressure noise near the surface and "
                            "damps waves of an amplitude below ~d0 (README 'Why no clamp')")
+    tension_floor: float | None = Field(
+        10.0, gt=0, description="lowest pressure after the solve, in units of rho g H0 (H0: the initial water's "
+                                "height range): p >= -tension_floor rho g H0; null: none.  Stops the tensile spikes "
+                                "of a splash (two particles ~0.3 d0 apart: -5e6 Pa and 1 100 m/s spray in a 2 m dam "
+                                "break, README 'Spray and tension'); waves and impacts stay far above it (lowest "
+                                "-2 rho g H0 in clean dam breaks), hits are counted in probes.nc")
     surface_beta: float = Field(0.97, gt=0, lt=1, description="free surface where n* < beta n0 (seed eq 19)")
     solver: Literal["auto", "cg_amg", "cg_jacobi"] = Field(
         "auto", description="PPE linear solver: CG preconditioned by a reused pyamg hierarchy (cg_amg), by "

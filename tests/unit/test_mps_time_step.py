@@ -71,3 +71,19 @@ def test_run_extremes_reach_probes_attributes():
     assert a["max_fluid_speed_m_s"] == pytest.approx(40.0) and a["max_fluid_speed_time_s"] == pytest.approx(t3)
     assert a["min_dt_s"] == pytest.approx(0.4 * D0 / a["max_fluid_speed_m_s"], rel=1e-12)
     assert a["min_dt_time_s"] == pytest.approx(t3)
+
+
+def test_tension_floor_is_built_from_the_water_height():
+    """pressure.tension_floor (README "Spray and tension"): p >= -f rho g H0, H0 the initial water's height range
+    (here 5 rows of 0.02 m: 0.1 m); not built with the clamp of negative pressures or when null."""
+    m = MPSModel(_tank())
+    assert m.p_floor == pytest.approx(-10.0 * 1000.0 * 9.81 * 0.1, rel=1e-9)
+    m.step()
+    a = m.outputs()["probes.nc"].attrs
+    assert a["tension_floor_Pa"] == m.p_floor and a["tension_floor_hits"] == 0
+    for pressure in ({"tension_floor": None}, {"clamp_negative": True}):
+        opt = _tank().model_copy(update={"pressure": _tank().pressure.model_copy(update=pressure)})
+        m = MPSModel(opt)
+        assert m.p_floor is None
+        m.step()
+        assert "tension_floor_hits" not in m.outputs()["probes.nc"].attrs
