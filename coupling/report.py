@@ -201,6 +201,35 @@ def _fmt(v, spec=".4g"):
     return format(v, spec)
 
 
+def _save_figure(fig, path: Path, written: list) -> None:
+    """Lay out, write at 120 dpi, close, and record ``path`` among the written files."""
+    import matplotlib.pyplot as plt  # already set up (Agg) by the caller
+
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+    written.append(path)
+
+
+def _formula_cells(q, eurotop, goda) -> list:
+    """The table's formula columns for a simulated rate q: EurOtop q, its branch, Goda q, sim/EurOtop, sim/Goda."""
+    def ratio(f):
+        return q / f.q_m3_s_m if f is not None and f.q_m3_s_m > 0 else None
+
+    return [eurotop.q_m3_s_m if eurotop else None,
+            f"{eurotop.branch} ({eurotop.equation})" if eurotop else "n/a",
+            goda.q_m3_s_m if goda else None, ratio(eurotop), ratio(goda)]
+
+
+def _write_csv(path: Path, header: list, table: list, written: list) -> None:
+    with open(path, "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(header)
+        for row in table:
+            w.writerow(["" if v is None else v for v in row])
+    written.append(path)
+
+
 @dataclass
 class RunAnalysis:
     """What :func:`analyse_run` reads and derives from one run directory (the inputs of its report)."""
@@ -392,11 +421,7 @@ def write_run_report(A: RunAnalysis) -> list[Path]:
         ax2.set_ylabel("far field η [m]")
         ax2.legend(fontsize=7, ncol=3)
     axes[-1, 0].set_xlabel("near-field time t [s]")
-    fig.tight_layout()
-    p = rdir / "gauges.png"
-    fig.savefig(p, dpi=120)
-    plt.close(fig)
-    written.append(p)
+    _save_figure(fig, rdir / "gauges.png", written)
 
     fig, ax = plt.subplots(figsize=(8, 4))
     for r in rows:
@@ -410,11 +435,7 @@ def write_run_report(A: RunAnalysis) -> list[Path]:
     ax.set_xlabel("near-field time t [s]")
     ax.set_ylabel("cumulative overtopping [m³/m]")
     ax.legend(fontsize=8)
-    fig.tight_layout()
-    p = rdir / "overtopping.png"
-    fig.savefig(p, dpi=120)
-    plt.close(fig)
-    written.append(p)
+    _save_figure(fig, rdir / "overtopping.png", written)
 
     snaps = sorted((out_dir / "snapshots").glob("particles_*.nc"))
     if snaps:
@@ -427,11 +448,7 @@ def write_run_report(A: RunAnalysis) -> list[Path]:
                 axp.set_title(f"t = {float(s.attrs.get('time_s', s.attrs.get('time', float('nan')))):.3f} s",
                               fontsize=8)
                 axp.set_aspect("equal")
-        fig.tight_layout()
-        p = rdir / "snapshots.png"
-        fig.savefig(p, dpi=120)
-        plt.close(fig)
-        written.append(p)
+        _save_figure(fig, rdir / "snapshots.png", written)
 
     # ---- table
     hdr = ["counter", "Hm0_toe_m", "Tm10_toe_s", "wave_basis", "H_formula_m", "T_formula_s",
@@ -443,18 +460,8 @@ def write_run_report(A: RunAnalysis) -> list[Path]:
         rt, eo, gd = r["rate"], r["eurotop"], r["goda"]
         table.append([
             r["counter"], Hm0, Tm10, basis, H_used, T_used, h_toe, slope, r["Rc"], rt.q_m3_s_m, rt.q_low, rt.q_high, rt.n_waves,
-            rt.n_overtopping, eo.q_m3_s_m if eo else None, f"{eo.branch} ({eo.equation})" if eo else "n/a",
-            gd.q_m3_s_m if gd else None,
-            rt.q_m3_s_m / eo.q_m3_s_m if eo and eo.q_m3_s_m > 0 else None,
-            rt.q_m3_s_m / gd.q_m3_s_m if gd and gd.q_m3_s_m > 0 else None,
-        ])
-    p = rdir / "summary.csv"
-    with open(p, "w", newline="") as f:
-        w = csv.writer(f)
-        w.writerow(hdr)
-        for row in table:
-            w.writerow(["" if v is None else v for v in row])
-    written.append(p)
+            rt.n_overtopping, *_formula_cells(rt.q_m3_s_m, eo, gd)])
+    _write_csv(rdir / "summary.csv", hdr, table, written)
 
     lines = [f"# Overtopping report: {scene.get('name', out_dir.name)}", ""]
     lines.append(f"Incident waves at the toe ({'far-field ' + str(toe_name) if toe_name else 'given'}"
@@ -628,40 +635,24 @@ def make_sweep_report(sweep_dir: str | Path, **kw) -> list[Path]:
         ax.set_ylabel("volume since window start [m³/m]")
         ax.legend(fontsize=7, ncol=4)
     axs[-1, 0].set_xlabel("near-field time t [s]")
-    fig.tight_layout()
-    p = rdir / "overtopping.png"
-    fig.savefig(p, dpi=120)
-    plt.close(fig)
-    written.append(p)
+    _save_figure(fig, rdir / "overtopping.png", written)
 
     hdr = ["member", "counter", "Hm0_toe_m", "Tm10_toe_s", "H_formula_m", "T_formula_s", "toe_depth_m",
            "seabed_slope", "freeboard_Rc_m", "q_sim_m3_s_m", "q_sim_low", "q_sim_high", "waves", "overtopping_waves",
            "q_eurotop_m3_s_m", "eurotop_branch", "q_goda2009_m3_s_m", "ratio_sim_eurotop", "ratio_sim_goda"]
 
-    def ratio(q, f):
-        return q / f.q_m3_s_m if f is not None and f.q_m3_s_m > 0 else None
-
     table = []
     for pr in pooled:
-        eo, gd = pr["eurotop"], pr["goda"]
         table.append(["pooled", pr["counter"], pr["Hm0"], pr["Tm10"], pr["H_used"], pr["T_used"], pr["h_toe"],
                       pr["slope"], pr["Rc"], pr["q"], pr["q_low"], pr["q_high"], pr["n_waves"], pr["n_overtopping"],
-                      eo.q_m3_s_m if eo else None, f"{eo.branch} ({eo.equation})" if eo else "n/a",
-                      gd.q_m3_s_m if gd else None, ratio(pr["q"], eo), ratio(pr["q"], gd)])
+                      *_formula_cells(pr["q"], pr["eurotop"], pr["goda"])])
     for a in analyses:
         for r in a.rows:
-            rt, eo, gd = r["rate"], r["eurotop"], r["goda"]
+            rt = r["rate"]
             table.append([a.out_dir.name, r["counter"], a.Hm0, a.Tm10, a.H_used, a.T_used, a.h_toe, a.slope, r["Rc"],
                           rt.q_m3_s_m, rt.q_low, rt.q_high, rt.n_waves, rt.n_overtopping,
-                          eo.q_m3_s_m if eo else None, f"{eo.branch} ({eo.equation})" if eo else "n/a",
-                          gd.q_m3_s_m if gd else None, ratio(rt.q_m3_s_m, eo), ratio(rt.q_m3_s_m, gd)])
-    p = rdir / "summary.csv"
-    with open(p, "w", newline="") as f:
-        cw = csv.writer(f)
-        cw.writerow(hdr)
-        for row in table:
-            cw.writerow(["" if v is None else v for v in row])
-    written.append(p)
+                          *_formula_cells(rt.q_m3_s_m, r["eurotop"], r["goda"])])
+    _write_csv(rdir / "summary.csv", hdr, table, written)
 
     name = analyses[0].scene.get("name", sweep_dir.name)
     pr0 = pooled[0]
