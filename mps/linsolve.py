@@ -4,7 +4,8 @@ Both are conjugate gradients (the PPE matrix is symmetric positive definite, see
 started from the last pressure, with every iteration in numba:
 
 * ``cg_jacobi``: diagonal preconditioner, no set-up cost (``kernels/pcg.py``);
-* ``cg_amg``: a smoothed-aggregation V-cycle (``kernels/amg.py``) on a hierarchy built by pyamg and *reused*
+* ``cg_amg``: a smoothed-aggregation V-cycle (``kernels/amg.py``) on a hierarchy of our own set-up
+  (:func:`hierarchy`, ``kernels/amg_galerkin.py``) *reused*
   for several steps (the matrix changes little from one step to the next; the fine level always smooths with
   the step's own matrix).
 
@@ -37,9 +38,9 @@ from __future__ import annotations
 
 import numpy as np
 import scipy.sparse as sp
-from threadpoolctl import threadpool_limits
 
 from .kernels import amg
+from .kernels import amg_galerkin as ga
 from .kernels.pcg import pcg_jacobi
 
 
@@ -73,19 +74,68 @@ class CGJacobi:
         return x, (0 if res <= self.tol else it)
 
 
-class CGAMG:
-    """CG preconditioned by a smoothed-aggregation V-cycle, all iterations in numba (``kernels/amg.py``).
+OMEGA = 4.0 / 3.0  # Jacobi prolongation smoothing weight (pyamg's default), divided by rho(D^-1 A)
+LANCZOS_STEPS = 12  # for rho(D^-1 A) (kernels/amg_galerkin.lanczos_max: 1.3 % below its limit on a dam-break matrix)
+MAX_LEVELS = 10
 
-    pyamg builds the hierarchy (``improve_candidates=None``: on the d0 = 0.01 m dam-break matrix it gave the
-    same iteration count as pyamg's default at 70 % of the set-up time); the hierarchy is reused while it pays,
-    survives the periodic re-sorting of the particles (the first prolongator's rows are permuted with them) and
-    is rebuilt when the unknowns change, and
+
+def hierarchy(ap, ai, ad, theta: float):
+    """The smoothed-aggregation hierarchy of the CSR matrix (ap, ai, ad; uint32 indices) as flat arrays
+    (``kernels.amg.flatten_csr``): per level, strength, pyamg's ``standard_aggregation``, tentative and smoothed
+    prolongator, restriction and Galerkin product (kernels/amg_galerkin.py, which has the formulas), coarsening to
+    at most 500 unknowns (10 if the matrix is smaller than that), as pyamg's ``smoothed_aggregation_solver`` with
+    B = 1 and no candidate improvement.  Same CG iterations as pyamg's hierarchy on the dam-break systems, at
+    about half its set-up time (numbers in kernels/amg_galerkin.py)."""
+    import pyamg.aggregation.aggregate as pa
+
+    n0 = ap.shape[0] - 1
+    max_coarse = 500 if n0 > 500 else 10
+    A = (ap, ai, ad)
+    B = np.ones(n0)
+    Acs, Ps, Rs = [], [], []
+    for _ in range(MAX_LEVELS - 1):
+        n = A[0].shape[0] - 1
+        if n <= max_coarse:
+            break
+        cp, ci = ga.strength(*A, theta)
+        C = sp.csr_matrix((np.ones(ci.shape[0]), ci, cp), shape=(n, n))
+        agg_op = pa.standard_aggregation(C)[0].tocsr()
+        nc = agg_op.shape[1]
+        if nc == 0 or nc >= n:
+            break
+        agg = np.full(n, -1, np.int64)
+        agg[np.repeat(np.arange(n), np.diff(agg_op.indptr))] = agg_op.indices
+        t, B = ga.tentative(agg, B, nc)
+        w = OMEGA / ga.lanczos_max(*A, LANCZOS_STEPS)
+        P = _u(ga.prolongator(*A, agg, t, w, nc))
+        R = _u(ga.transpose(*P, nc))
+        A = _u(ga.spgemm(*R, *_u(ga.spgemm(*A, *P, nc)), nc))
+        Ps.append(P)
+        Rs.append(R)
+        Acs.append(A)
+    if not Acs:
+        raise ValueError("AMG: the matrix does not coarsen (no strong connections); use cg_jacobi")
+    return amg.flatten_csr(n0, Acs, Ps, Rs)
+
+
+def _u(triple):
+    """(indptr, indices, data) with uint32 views of int32 index arrays (one numba specialisation for all)."""
+    p, i, d = triple
+    return p.view(np.uint32), i.view(np.uint32), d
+
+
+class CGAMG:
+    """CG preconditioned by a smoothed-aggregation V-cycle, all iterations in numba (``kernels/amg.py``), on a
+    hierarchy of our own set-up (:func:`hierarchy`: aggregation by pyamg's ``standard_aggregation``, the rest in
+    ``kernels/amg_galerkin.py``), reused while it pays: the fine level always smooths with the step's own matrix,
+    the hierarchy survives the periodic re-sorting of the particles (the first prolongator's rows are permuted
+    with them) and is rebuilt when the unknowns change, and
 
     * ``rebuild_excess``: when the CG iterations the old hierarchy cost *beyond* the fresh one's (the first solve
       after a set-up), summed since that set-up, reach this many (a rent-or-buy rule: a set-up costs about that
-      many iterations; measured 2026-12-18, two threads: 95 ms set-up against 0.55 ms per iteration on the
-      harbour near field, 3 517 unknowns, i.e. 174 iterations; 54 / 0.86 ms = 63 on the 0.02 m dam break, 210 /
-      2.17 ms = 97 at 0.01 m; one fixed count keeps runs reproducible, timings would not), or
+      many iterations; measured 2026-12-18 with pyamg's set-up, two threads: 95 ms set-up against 0.55 ms per
+      iteration on the harbour near field, 3 517 unknowns, i.e. 174 iterations; 54 / 0.86 ms = 63 on the 0.02 m
+      dam break, 210 / 2.17 ms = 97 at 0.01 m; one fixed count keeps runs reproducible, timings would not), or
     * ``reuse_steps`` (optional): after that many solves in any case.
 
     Before (to 2026-12-18): a rebuild after 50 solves or when CG needed more than twice the fresh iterations plus
@@ -102,12 +152,12 @@ class CGAMG:
         import pyamg  # noqa: F401  (imported here: only scenes that ask for AMG pay for it)
 
         self.tol = tol
-        self.strength = ("symmetric", {"theta": theta})
+        self.theta = theta
         self.reuse = reuse_steps
         self.rebuild_excess = rebuild_excess
         self._excess = 0
         self.maxiter = maxiter
-        self._flat = None  # the last set-up's hierarchy in flat arrays (kernels/amg.flatten)
+        self._flat = None  # the hierarchy in flat arrays (kernels/amg.flatten_csr)
         self._n = 0  # its number of unknowns
         self._age = 0
         self._fresh_iters = None
@@ -128,24 +178,7 @@ class CGAMG:
         amg.permute_fine(np.ascontiguousarray(order, dtype=np.int64), lev, pptr, pidx, pdat, rptr, ridx, rdat)
 
     def _setup(self, A):
-        import pyamg
-
-        # pyamg estimates the spectral radius for the prolongator smoothing from np.random.rand without a seed:
-        # seed numpy's global generator for the set-up (and put its state back), or no two runs are the same
-        rng_state = np.random.get_state()
-        try:
-            with threadpool_limits(1, user_api="blas"):
-                np.random.seed(20261212)
-                ml = pyamg.smoothed_aggregation_solver(A.copy(), symmetry="symmetric", max_coarse=500,
-                                                       improve_candidates=None, strength=self.strength)
-                if len(ml.levels) < 2:  # too small to coarsen at max_coarse = 500: coarsen further
-                    ml = pyamg.smoothed_aggregation_solver(A.copy(), symmetry="symmetric", max_coarse=10,
-                                                           improve_candidates=None, strength=self.strength)
-        finally:
-            np.random.set_state(rng_state)
-        levels = [(lv.A, getattr(lv, "P", None), getattr(lv, "R", None)) for lv in ml.levels]
-        with threadpool_limits(1, user_api="blas"):
-            self._flat = amg.flatten(levels)  # the coarse inverse (amg.coarse_inverse): LAPACK, one thread too
+        self._flat = hierarchy(*unsigned(A), self.theta)
         self._n = A.shape[0]
         self._age = 0
         self._fresh_iters = None

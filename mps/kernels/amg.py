@@ -283,46 +283,56 @@ def flatten(levels, cinv=None):
     level matrices get their diagonal first.  Level 0's A is not stored (the solve passes the step's matrix);
     cinv is the row-major inverse of the coarsest A (``coarse_inverse``; pass the previous one to skip recomputing
     it when only level 0 was renumbered)."""
-    import scipy.sparse as sp
+    A = [sp_csr(lv[0]) for lv in levels[1:]]
+    return flatten_csr(levels[0][0].shape[0], [(M.indptr, M.indices, M.data) for M in A],
+                       [_triple(sp_csr(lv[1])) for lv in levels[:-1]], [_triple(sp_csr(lv[2])) for lv in levels[:-1]],
+                       cinv)
 
-    nlev = len(levels)
+
+def _triple(M):
+    return M.indptr, M.indices, M.data
+
+
+def flatten_csr(n0, A, Ps, Rs, cinv=None):
+    """:func:`flatten` from CSR triples (indptr, indices, data; int32 indices): A for levels 1 .. L-1 (their
+    diagonals are moved first here, in place), Ps and Rs for levels 0 .. L-2; n0 the fine unknowns."""
+    nlev = len(A) + 1
     if nlev < 2:
         raise ValueError("AMG hierarchy with a single level: use a direct or Jacobi solve")
-    n0 = levels[0][0].shape[0]
-    A = [sp.csr_matrix((np.zeros(0), np.zeros(0, np.int32), np.zeros(n0 + 1, np.int32)), shape=(n0, n0))]
-    A += [sp_csr(lv[0]) for lv in levels[1:]]
+    u = np.uint32  # unsigned indices: no wrap-around tests in the loops (kernels/neighbours.build_list)
+    A = [(np.zeros(n0 + 1, u), np.zeros(0, u), np.zeros(0))] + [(p.view(u), i.view(u), d) for p, i, d in A]
     for M in A[1:]:
-        diagonal_first(M.indptr, M.indices, M.data)
-    Ps = [sp_csr(lv[1]) for lv in levels[:-1]]
-    Rs = [sp_csr(lv[2]) for lv in levels[:-1]]
+        diagonal_first(*M)
+    size = [M[0].shape[0] - 1 for M in A]
     lev = np.zeros((nlev + 1, 8), np.int64)
     voff = aptr = anz = pptr = pnz = rptr = rnz = 0
     for l in range(nlev + 1):
-        lev[l] = (A[l].shape[0] if l < nlev else 0, voff, aptr, anz, pptr, pnz, rptr, rnz)
+        lev[l] = (size[l] if l < nlev else 0, voff, aptr, anz, pptr, pnz, rptr, rnz)
         if l < nlev:
-            voff += A[l].shape[0]
-            aptr += A[l].shape[0] + 1
-            anz += A[l].nnz
+            voff += size[l]
+            aptr += size[l] + 1
+            anz += A[l][1].shape[0]
         if l < nlev - 1:
-            pptr += Ps[l].shape[0] + 1
-            pnz += Ps[l].nnz
-            rptr += Rs[l].shape[0] + 1
-            rnz += Rs[l].nnz
+            pptr += Ps[l][0].shape[0]
+            pnz += Ps[l][1].shape[0]
+            rptr += Rs[l][0].shape[0]
+            rnz += Rs[l][1].shape[0]
     nblk = np.ones(nlev, np.int64)  # level 0: chosen per solve from the step's matrix
     for l in range(1, nlev):
-        nblk[l] = smoother_blocks(A[l].shape[0], bandwidth(A[l].indptr, A[l].indices), MAX_SMOOTHER_BLOCKS)
+        nblk[l] = smoother_blocks(size[l], bandwidth(A[l][0], A[l][1]), MAX_SMOOTHER_BLOCKS)
 
-    def cat(arrs, dt):
-        return np.ascontiguousarray(np.concatenate(arrs) if arrs else np.zeros(1), dtype=dt)
+    def cat(arrs, k, dt):
+        return np.ascontiguousarray(np.concatenate([a[k] for a in arrs]) if arrs else np.zeros(1), dtype=dt)
 
     if cinv is None:
-        cinv = np.ascontiguousarray(coarse_inverse(A[-1].toarray()).ravel())
-    u = np.uint32  # unsigned indices: no wrap-around tests in the loops (kernels/neighbours.build_list)
-    return (lev, nblk,
-            cat([M.indptr for M in A], u), cat([M.indices for M in A], u), cat([M.data for M in A], np.float64),
-            cat([M.indptr for M in Ps], u), cat([M.indices for M in Ps], u), cat([M.data for M in Ps], np.float64),
-            cat([M.indptr for M in Rs], u), cat([M.indices for M in Rs], u), cat([M.data for M in Rs], np.float64),
-            cinv)
+        import scipy.sparse as sp
+
+        last = A[-1]
+        cinv = np.ascontiguousarray(coarse_inverse(
+            sp.csr_matrix((last[2], last[1].view(np.int32), last[0].view(np.int32)),
+                          shape=(size[-1], size[-1])).toarray()).ravel())
+    return (lev, nblk, cat(A, 0, u), cat(A, 1, u), cat(A, 2, np.float64), cat(Ps, 0, u), cat(Ps, 1, u),
+            cat(Ps, 2, np.float64), cat(Rs, 0, u), cat(Rs, 1, u), cat(Rs, 2, np.float64), cinv)
 
 
 def coarse_inverse(A):

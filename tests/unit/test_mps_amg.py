@@ -132,7 +132,8 @@ def test_hierarchy_survives_renumbering():
 
 
 def test_setup_is_reproducible_and_leaves_numpys_generator_alone():
-    """pyamg draws an unseeded random vector in its set-up; CGAMG seeds it, so two solvers agree to the bit."""
+    """The set-up draws no random numbers (pyamg's own drew an unseeded vector; ours runs Lanczos from a fixed
+    start): two solvers agree to the bit whatever numpy's global state, and leave it alone."""
     A = _poisson(30, 20)
     b = np.random.default_rng(8).standard_normal(A.shape[0])
     xs = []
