@@ -65,6 +65,14 @@ at dt_max 1 ms) read 1.085 / 0.842 / 0.932 (kh 0.5, h/d0 10 / 15 / 20) and 0.955
 inside 5 % only at kh 1 h/d0 10 and 15, by a margin below one realisation's scatter (at dt_max 0.95 ms: kh 1 0.903 /
 0.939 / 0.932, kh 0.5 h/d0 10 0.927).  The old note below ("Gauge estimator", 12-18, theta = 1) saw the same sign on two runs and called it scatter;
 with eleven pairs it is a bias of the top-particle reading at these heights, not of the wave.
+After cd3a6f7 (the AMG set-up of our own: the same hierarchy up to round-off, so the solves agree to the 1e-7
+tolerance and the particles take another realisation; 2026-12-22, one thread each, both builds side by side) the CI
+case reads 0.916 / 0.932 / 0.961 by the column gauge (dt_max 0.90 / 0.925 / 0.95 ms), mean 0.936: outside 5 % again,
+and 0.905 / 0.912 / 1.001 by the top particle (mean 0.940, by chance the same mean as before).  The column-minus-
+surface differences of this realisation are +0.011 / +0.020 / -0.040.  Over the six runs of the two builds the column
+gauge's mean is 0.963 and the top particle's 0.940: the column reading is the closer one (+0.023), and at H = 1.5 d0 the
+mean of three realisations scatters by about +-0.03, which is the size of the distance to the 5 % edge.  MEASURED_COLUMN
+holds the present realisation's 0.936 and its target is a strict xfail.
 """
 
 from __future__ import annotations
@@ -151,7 +159,7 @@ MEASURED: dict[tuple[float, int], float] = {(0.5, 10): 0.975, (0.5, 15): 0.841, 
 GUARD_MARGIN = 0.10
 # (kh, h/d0) -> the same runs' ratio at 1 L read by the column gauge c1 (module docstring, "Column gauges")
 MEASURED_COLUMN: dict[tuple[float, int], float] = {(1.0, 10): 0.955, (1.0, 15): 0.953, (1.0, 20): 0.872,
-                                                    (0.5, 10): 1.085, (2.0, 15): 0.990}
+                                                    (0.5, 10): 1.085, (2.0, 15): 0.936}
 
 
 def window(wave: Wave, x: float) -> tuple[float, float]:
