@@ -13,6 +13,11 @@ Measured 2026-12-12, 1 m x 2 m dam break at d0 = 0.01 m, first 0.06 s: 81.9 ms/s
 GOMP_SPINCOUNT=20000, 44.8 ms/step ACTIVE (82.9 on one thread); Koshizuka-Oka dam break, idle: 36.4 against
 15.3 ms/step, but with another job on the box 19.3 (PASSIVE) against 59.2 ms/step (spinning).  The benchmarks
 set GOMP_SPINCOUNT=20000 (they are meant for an idle box); the library does not.
+
+Memory allocation is not worth tuning: glibc's malloc kept from returning large blocks to the system
+(``MALLOC_MMAP_THRESHOLD_=33554432 MALLOC_TRIM_THRESHOLD_=4294967296 MALLOC_TOP_PAD_=67108864``) took the minor page
+faults of 200 steps of the 0.01 m dam break from 77 000 to 71 000 (~30 per step, a fraction of a millisecond) and
+the run's time not beyond its noise (20.2 / 21.2 against 22.3 / 20.1 s, alternating, idle, 2026-12-22).
 """
 
 import os as _os

@@ -32,6 +32,11 @@ x0 = 2 p^k - p^{k-1} (by particle id), needs as many iterations as x0 = p^k (6.9
 step-to-step pressure noise is as large as its trend); a looser tolerance buys one iteration per decade (6.7 /
 5.7 / 4.8 iterations at 1e-7 / 1e-6 / 1e-5, 23.1 / 20.1 / 17.4 ms per solve), about 5 % of a step each: the
 tolerance stays 1e-7.
+
+And (2026-12-22, 200 consecutive PPE systems of the same dam break from t = 0.5 s, hierarchy rebuilt by the excess
+rule as in the model): two Gauss-Seidel sweeps instead of one before and after the coarse correction on the fine
+level (coarser levels unchanged) cut the iterations from 19.7 to 17.3 per solve, but the solve took 59-62 against
+51-54 ms (with rebuild excess 50: 16.8 iterations, 61-72 ms): the sweeps cost more than the iterations they save.
 """
 
 from __future__ import annotations
