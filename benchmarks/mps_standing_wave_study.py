@@ -596,11 +596,12 @@ def run_biesel(sets: list[str], kh: float, per_depth: int) -> str:
     tb.flume = overridden
     try:
         with tempfile.TemporaryDirectory() as tmp:
-            ratio, damping = tb.simulate(kh, per_depth, tmp)
+            ratio, damping, ratio_column = tb.simulate(kh, per_depth, tmp)
     finally:
         tb.flume = flume
     label = " ".join(sets) or "defaults"
-    return f"biesel kh={kh:g} h/d0={per_depth} {label} | ratio at 1 L {ratio:.3f} | H(1.5 L)/H(0.5 L) {damping:.3f}"
+    return (f"biesel kh={kh:g} h/d0={per_depth} {label} | ratio at 1 L {ratio:.3f} (column gauge {ratio_column:.3f}) | "
+            f"H(1.5 L)/H(0.5 L) {damping:.3f}")
 
 
 def main(argv=None):

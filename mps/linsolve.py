@@ -31,7 +31,27 @@ Also tried and dropped (same day, same dam break, first 0.1-0.2 s): a warm start
 x0 = 2 p^k - p^{k-1} (by particle id), needs as many iterations as x0 = p^k (6.96 against 6.92 per step: the
 step-to-step pressure noise is as large as its trend); a looser tolerance buys one iteration per decade (6.7 /
 5.7 / 4.8 iterations at 1e-7 / 1e-6 / 1e-5, 23.1 / 20.1 / 17.4 ms per solve), about 5 % of a step each: the
-tolerance stays 1e-7.
+tolerance stayed 1e-7 then.
+
+The tolerance is 1e-5 since 2026-12-22 (``pressure.tolerance``).  With the hierarchy reused over ~10 steps, the
+average solve starts from a stale preconditioner and a decade of tolerance costs ~2.3 iterations: 19.7 / 17.5 /
+15.1 iterations per solve at 1e-7 / 1e-6 / 1e-5 over 200 captured systems of the 0.01 m dam break from t = 0.5 s.
+The first 0.5 s of that dam break (two threads, idle, alternating 1e-7 / 1e-5 / 1e-5 / 1e-7) took 14.28 against
+11.31 iterations per step, 41 against 34 set-ups, PPE solve 57.1 / 63.1 against 49.4 / 41.1 ms per step, and
+97.8 / 107.4 against 94.0 / 80.6 ms per step (-15 % on the means).  Accuracy, 1e-7 against 1e-5, one thread each,
+``benchmarks/mps_standing_wave_study.py --set pressure.tolerance=...``:
+
+* hydrostatic tank: p/rho g h 0.9817 against 0.9816, std 0.0022 against 0.0026;
+* standing wave, amplitude kept per period: 0.993 / 0.971 / 0.972 against 0.970 / 0.976 / 0.970 (dt_max 1 / 0.95 /
+  1.05 ms; means 0.979 and 0.972);
+* dam break front: 0.183 / 0.168 against 0.181 / 0.169;
+* Buchner tank: ran through, max fluid speed 6.28 against 6.40 m/s, P1 mean over [3, 6] 0.338 against 0.333;
+* CI nest: 0.906 / 0.942 against 0.906 / 0.952 (1 L / 2 L);
+* Biesel CI flume at 1 L, dt_max 0.90 / 0.925 / 0.95 ms: top particle 0.905 / 0.912 / 1.001 against
+  0.976 / 0.851 / 0.978 (means 0.940 and 0.935), column gauge 0.916 / 0.932 / 0.961 against 1.058 / 0.854 / 0.951
+  (means 0.936 and 0.954).
+
+Every difference is within one realisation's scatter.
 
 And (2026-12-22, 200 consecutive PPE systems of the same dam break from t = 0.5 s, hierarchy rebuilt by the excess
 rule as in the model): two Gauss-Seidel sweeps instead of one before and after the coarse correction on the fine

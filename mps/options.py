@@ -133,7 +133,8 @@ class Pressure(_Strict):
     solver: Literal["auto", "cg_amg", "cg_jacobi"] = Field(
         "auto", description="PPE linear solver: CG preconditioned by a reused pyamg hierarchy (cg_amg), by "
                             "Jacobi (cg_jacobi), or auto: Jacobi below 3 000 unknowns, AMG above (measured)")
-    tolerance: float = Field(1.0e-7, gt=0, lt=1, description="relative residual of the PPE solve")
+    tolerance: float = Field(
+        1.0e-5, gt=0, lt=1, description="relative residual of the PPE solve, |b - A p| <= tolerance |b| (1e-7 until 2026-12-22; 1e-5 takes 15 % off a 0.01 m dam-break step with no change beyond a realisation's scatter in the accuracy cases: mps/linsolve.py)")
     amg_rebuild_excess: int = Field(
         100, ge=1, description="rebuild the AMG hierarchy when the CG iterations it cost beyond a fresh one's, summed "
                                "since its set-up, reach this many (a set-up costs ~60-170 iterations; mps/linsolve.py)")

@@ -71,8 +71,11 @@ case reads 0.916 / 0.932 / 0.961 by the column gauge (dt_max 0.90 / 0.925 / 0.95
 and 0.905 / 0.912 / 1.001 by the top particle (mean 0.940, by chance the same mean as before).  The column-minus-
 surface differences of this realisation are +0.011 / +0.020 / -0.040.  Over the six runs of the two builds the column
 gauge's mean is 0.963 and the top particle's 0.940: the column reading is the closer one (+0.023), and at H = 1.5 d0 the
-mean of three realisations scatters by about +-0.03, which is the size of the distance to the 5 % edge.  MEASURED_COLUMN
-holds the present realisation's 0.936 and its target is a strict xfail.
+mean of three realisations scatters by about +-0.03, which is the size of the distance to the 5 % edge.
+With the PPE tolerance 1e-5 (the default since 2026-12-22, mps/linsolve.py; yet another realisation) the CI case reads
+0.976 / 0.851 / 0.978 by the top particle (mean 0.935) and 1.058 / 0.854 / 0.951 by the column gauge (mean 0.954:
+inside 5 %, by 0.4 %); MEASURED and MEASURED_COLUMN hold these, so the column target is an ordinary test again and the
+top-particle one a strict xfail.  Over the nine runs of the three realisations: column 0.960, top particle 0.938.
 """
 
 from __future__ import annotations
@@ -155,11 +158,11 @@ TARGET = 0.05
 # 0.95 ms; 0.933 was the realisation measured on 12-19, before the dt changes of 12-21)
 MEASURED: dict[tuple[float, int], float] = {(0.5, 10): 0.975, (0.5, 15): 0.841, (0.5, 20): 0.883, (0.5, 30): 0.958,
                                              (1.0, 10): 0.835, (1.0, 15): 0.916, (1.0, 20): 0.897,
-                                             (2.0, 15): 0.940}
+                                             (2.0, 15): 0.935}
 GUARD_MARGIN = 0.10
 # (kh, h/d0) -> the same runs' ratio at 1 L read by the column gauge c1 (module docstring, "Column gauges")
 MEASURED_COLUMN: dict[tuple[float, int], float] = {(1.0, 10): 0.955, (1.0, 15): 0.953, (1.0, 20): 0.872,
-                                                    (0.5, 10): 1.085, (2.0, 15): 0.936}
+                                                    (0.5, 10): 1.085, (2.0, 15): 0.954}
 
 
 def window(wave: Wave, x: float) -> tuple[float, float]:
