@@ -51,6 +51,9 @@ The first 0.5 s of that dam break (two threads, idle, alternating 1e-7 / 1e-5 / 
   0.976 / 0.851 / 0.978 (means 0.940 and 0.935), column gauge 0.916 / 0.932 / 0.961 against 1.058 / 0.854 / 0.951
   (means 0.936 and 0.954).
 
+* cases/harbour.yaml (90 s of near field, 3.3 min): ran through, q_crest 9.6e-2 m3/s/m (seed 1 read 7.0e-2 and 9.4e-2
+  in earlier realisations), largest fluid speed 9.6 m/s, dt never below dt_max.
+
 Every difference is within one realisation's scatter.
 
 And (2026-12-22, 200 consecutive PPE systems of the same dam break from t = 0.5 s, hierarchy rebuilt by the excess
