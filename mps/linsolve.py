@@ -49,8 +49,7 @@ The first 0.5 s of that dam break (two threads, idle, alternating 1e-7 / 1e-5 / 
 * CI nest: 0.906 / 0.942 against 0.906 / 0.952 (1 L / 2 L);
 * Biesel CI flume at 1 L, dt_max 0.90 / 0.925 / 0.95 ms: top particle 0.905 / 0.912 / 1.001 against
   0.976 / 0.851 / 0.978 (means 0.940 and 0.935), column gauge 0.916 / 0.932 / 0.961 against 1.058 / 0.854 / 0.951
-  (means 0.936 and 0.954).
-
+  (means 0.936 and 0.954);
 * cases/harbour.yaml (90 s of near field, 3.3 min): ran through, q_crest 9.6e-2 m3/s/m (seed 1 read 7.0e-2 and 9.4e-2
   in earlier realisations), largest fluid speed 9.6 m/s, dt never below dt_max.
 

@@ -283,8 +283,7 @@ def flatten(levels, cinv=None):
     level matrices get their diagonal first.  Level 0's A is not stored (the solve passes the step's matrix);
     cinv is the row-major inverse of the coarsest A (``coarse_inverse``; pass the previous one to skip recomputing
     it when only level 0 was renumbered)."""
-    A = [sp_csr(lv[0]) for lv in levels[1:]]
-    return flatten_csr(levels[0][0].shape[0], [(M.indptr, M.indices, M.data) for M in A],
+    return flatten_csr(levels[0][0].shape[0], [_triple(sp_csr(lv[0])) for lv in levels[1:]],
                        [_triple(sp_csr(lv[1])) for lv in levels[:-1]], [_triple(sp_csr(lv[2])) for lv in levels[:-1]],
                        cinv)
 
@@ -325,14 +324,20 @@ def flatten_csr(n0, A, Ps, Rs, cinv=None):
         return np.ascontiguousarray(np.concatenate([a[k] for a in arrs]) if arrs else np.zeros(1), dtype=dt)
 
     if cinv is None:
-        import scipy.sparse as sp
-
-        last = A[-1]
-        cinv = np.ascontiguousarray(coarse_inverse(
-            sp.csr_matrix((last[2], last[1].view(np.int32), last[0].view(np.int32)),
-                          shape=(size[-1], size[-1])).toarray()).ravel())
+        cinv = np.ascontiguousarray(coarse_inverse(dense(*A[-1])).ravel())
     return (lev, nblk, cat(A, 0, u), cat(A, 1, u), cat(A, 2, np.float64), cat(Ps, 0, u), cat(Ps, 1, u),
             cat(Ps, 2, np.float64), cat(Rs, 0, u), cat(Rs, 1, u), cat(Rs, 2, np.float64), cinv)
+
+
+@nb.njit(cache=True)
+def dense(ap, ai, ad):
+    """The CSR matrix as a dense array (the coarsest level, a few hundred unknowns)."""
+    n = ap.shape[0] - 1
+    M = np.zeros((n, n))
+    for i in range(n):
+        for q in range(ap[i], ap[i + 1]):
+            M[i, ai[q]] += ad[q]
+    return M
 
 
 def coarse_inverse(A):

@@ -42,6 +42,8 @@ from __future__ import annotations
 import numba as nb
 import numpy as np
 
+from .pcg import _dot
+
 BLOCKS = 16  # fixed row blocks of the parallel loops (scratch arrays per block; not the thread count)
 
 
@@ -113,14 +115,6 @@ def _scaled_spmv(ap, ai, ad, s, v, out):
             j = ai[q]
             acc += ad[q] * s[j] * v[j]
         out[i] = s[i] * acc
-
-
-@nb.njit(cache=True)
-def _dot(a, b):
-    acc = 0.0
-    for i in range(a.shape[0]):
-        acc += a[i] * b[i]
-    return acc
 
 
 @nb.njit(cache=True)
@@ -320,14 +314,3 @@ def transpose(pp, pi, pd, nc):
             rd[pos[c]] = pd[q]
             pos[c] += 1
     return rp, ri, rd
-
-
-@nb.njit(cache=True)
-def dense(ap, ai, ad):
-    """The CSR matrix as a dense array (the coarsest level, a few hundred unknowns)."""
-    n = ap.shape[0] - 1
-    M = np.zeros((n, n))
-    for i in range(n):
-        for q in range(ap[i], ap[i + 1]):
-            M[i, ai[q]] += ad[q]
-    return M
