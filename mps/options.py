@@ -131,10 +131,12 @@ class Pressure(_Strict):
                                 "-2 rho g H0 in clean dam breaks), hits are counted in probes.nc")
     surface_beta: float = Field(0.97, gt=0, lt=1, description="free surface where n* < beta n0 (seed eq 19)")
     solver: Literal["auto", "cg_amg", "cg_jacobi"] = Field(
-        "auto", description="PPE linear solver: CG preconditioned by a reused pyamg hierarchy (cg_amg), by "
+        "auto", description="PPE linear solver: CG preconditioned by a reused AMG hierarchy (cg_amg), by "
                             "Jacobi (cg_jacobi), or auto: Jacobi below 3 000 unknowns, AMG above (measured)")
     tolerance: float = Field(
-        1.0e-5, gt=0, lt=1, description="relative residual of the PPE solve, |b - A p| <= tolerance |b| (1e-7 until 2026-12-22; 1e-5 takes 15 % off a 0.01 m dam-break step with no change beyond a realisation's scatter in the accuracy cases: mps/linsolve.py)")
+        1.0e-5, gt=0, lt=1, description="relative residual of the PPE solve, |b - A p| <= tolerance |b| (1e-7 until "
+                                        "2026-12-22; 1e-5 takes 15 % off a 0.01 m dam-break step with no change "
+                                        "beyond a realisation's scatter in the accuracy cases: mps/linsolve.py)")
     amg_rebuild_excess: int = Field(
         100, ge=1, description="rebuild the AMG hierarchy when the CG iterations it cost beyond a fresh one's, summed "
                                "since its set-up, reach this many (a set-up costs ~60-170 iterations; mps/linsolve.py)")

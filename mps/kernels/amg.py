@@ -1,7 +1,8 @@
 """AMG-preconditioned conjugate gradients for the PPE, in numba (no Python between iterations).
 
-The hierarchy (prolongators P_l, restrictors R_l = P_l^T and coarse operators A_{l+1} = R_l A_l P_l) comes from
-pyamg's smoothed aggregation (``mps/linsolve.py`` builds it, :func:`flatten` lays it out in flat arrays);
+The hierarchy (prolongators P_l, restrictors R_l = P_l^T and coarse operators A_{l+1} = R_l A_l P_l) is a
+smoothed-aggregation set-up (``mps/linsolve.hierarchy`` with ``kernels/amg_galerkin.py``; :func:`flatten_csr` lays it
+out in flat arrays, :func:`flatten` does the same for a pyamg hierarchy, which the tests compare against);
 everything that runs per iteration is here.  One preconditioner application z = M r is a V-cycle from z = 0:
 
     level l < L-1:  z_l = S_l(0; b_l)                    (pre-smoothing: one forward Gauss-Seidel sweep)
