@@ -40,13 +40,33 @@ density radius.  Where the hydrostatic deficit sits (cases/hydrostatic_tank.yaml
 0.015 m below the water line), the top particle settles to z = 0.4929 m against 0.4942 m (0.495 m at the start),
 and at the floor the column reads 0.67 d0 below rho g h against 0.39 d0: p follows the top particle's actual height,
 so the wider kernel both lowers the second row's pressure (presumably as its Laplacian sees more of the empty
-side) and lets the column settle.  The probe's radius (r_e by default) is not it: with the same 0.021 / 0.031 /
-0.035 m radius the floor reads 0.9771 / 0.9739 / 0.9718 at 3.5 against 0.9836 / 0.9814 / 0.9809 at 3.1.  A fix
-would have to act on the surface rows' PPE, not on surface_beta, nor on the density term (mixed_gamma 0 at 3.5:
-tank 0.9736, and the wave back to 0.936).  What r_e 3.5 would buy (same day, one thread,
+side) and lets the column settle (but see the evening's study below: the settling is a packing of the whole column).  The probe's radius (r_e by default) is not it: with the same 0.021 / 0.031 /
+0.035 m radius the floor reads 0.9771 / 0.9739 / 0.9718 at 3.5 against 0.9836 / 0.9814 / 0.9809 at 3.1.  Not surface_beta, and
+not simply the density term (mixed_gamma 0 at 3.5: tank 0.9736, and the wave back to 0.936); its target is, see below.  What r_e 3.5 would buy (same day, one thread,
 ``benchmarks/mps_standing_wave_study.py --set numerics.re_density=3.5 --set numerics.re_laplacian=3.5``): the CI
 nest (flexible wall) 0.963 / 1.027 of the far field at 1 L / 2 L (defaults 0.906 / 0.952; mean level -3.3 / -2.3
 mm), the dam-break front 0.176 / 0.156 (0.183 / 0.168).
+
+What the r_e 3.5 gain is made of (2026-12-22 evening, one thread each, a /tmp worktree whose model.py took
+environment switches: nothing of it is in mps/).  Hydrostatic tank (cases/hydrostatic_tank.yaml, 2 s, bottom probe
+at its default radius r_e) with fluid particles counted in 4 cm slabs of 0.05 < x < 0.25 m (80 on the lattice), and
+``mode 2.0 0.3 0.02 0.03`` (ratio per period, w/omega_lin):
+  3.1 everywhere (default): slabs 79-82, top slab 46; tank 0.9816; wave 0.919-0.938, 1.014-1.018
+  3.5 everywhere: slabs 80-84 (82 typical), top slab 34: the shifted column packs ~1.5 % closer than the lattice,
+    0.3-0.4 d0 of water height lost at h/d0 50 (gauge eta -0.47 d0 against -0.19 d0); tank 0.9717; wave 0.971, 1.006
+  3.5, shifting off: top slab 38, tank 0.9714; 3.5, mixed_gamma 0: top slab 40, tank 0.9736 (wave 0.936 earlier)
+  3.5, the free-surface flag from the 3.1 kernel (n < beta n0 with 3.1's n and n0): tank 0.9713; wave 0.962, 1.009
+  3.5, the source's density term n^k from the 3.1 kernel (scaled to the 3.5 lattice n0): top slab 46, tank 0.9792
+    (std 0.0048); wave 0.943, 1.016
+  3.5, that density term's n^k times 1.007 (i.e. its target n0 / 1.007): top slab 50, tank 0.9813 (std 0.0033);
+    wave 0.950, 1.009; times 1.015: the column swells (eta +0.31 d0) and rings (tank std 0.162); wave 0.960
+  density 3.1, gradient and Laplacian 3.5: tank 0.9807; wave 0.949, 1.023; with the divergence at 3.5 too 0.9809 /
+    0.932; with shifting at 3.5 too 0.9800 / 0.938 (single runs: +-0.01 of scatter)
+So at 3.5 the density term's lattice target compacts the shifted packing (the 3.5 lattice has no neighbour between
+3.16 and 3.61 d0, so a disordered packing at the lattice's area reads a different n than the lattice), and that volume
+loss comes with half the wave gain: without it the mode keeps 0.943-0.950 per period against 0.926-0.938 at 3.1, a
+gain of about one realisation's scatter.  A calibrated target (n0 / 1.007) would be a fitted constant for one kernel
+radius and one shifting strength, so r_e 3.5 stays an option and nothing of this went into mps/.
 
 Measured 2026-12-18 (one thread, two runs at a time; defaults; "x / y" = dt_max 1.0 / 0.99 ms, i.e. two
 realisations):
