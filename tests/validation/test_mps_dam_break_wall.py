@@ -52,6 +52,17 @@ not converge towards the experiment's 0.63: at H/20 the simulated P1 rises slowl
 0.47 (5.5-6) where the experiment holds 0.53-0.58 from the impact on (a probe radius of d0 instead of r_e gives
 the same), i.e. less water piles against the wall early -- the same thin, fast surge tongue that puts the front of
 tests/validation/test_mps_dam_break.py ~16 % ahead of Martin & Moyce (not isolated further).
+Peers on the same sensor (../shared/data/buchner_2002_dambreak_2d, mean over [3, 6]): the experiment 0.628, delta-SPH
+(Marrone et al. 2011, H/dx 320) 0.572, the PySPH and JAX-SPH curves 0.620 / 0.626: we are ~40 % low.  What it is
+not (2026-12-22 evening, ``benchmarks/mps_standing_wave_study.py --dam-break-wall``, one thread, H/20; defaults
+0.333 that day): mixed_gamma 0.05 / 0.1 (a faster re-compaction of aerated water) 0.333 / 0.336; collision null
+0.342; wall_guard null 0.333 (identical run); spurious free-surface flags inside the pile (a /tmp script flagged a
+particle with n < beta n0 free only if n < 0.8 n0 or its neighbourhood is lopsided, |(D/n0) sum_j r_ij w_ij /
+r_ij^2| d0 > 0.10 / 0.15, in the spirit of Khayyer, Gotoh & Shao's 2009 symmetric-arrangement test; the perfect
+half-lattice gives 0.43 on its top row, 0.07 on the second) 0.316 / 0.354.  A snapshot at t sqrt(g/H) = 3.5-4
+shows the pile against the wall 0.7-0.9 m high but loose (strips one d0 wide hold 6-20 particles where a full one
+holds 23-30, many at n 0.75-0.97 n0 and p = 0), rising at ~2 m/s: the water reaches the wall as a thin tongue
+and climbs it as a sheet instead of piling up.
 """
 
 from __future__ import annotations
