@@ -52,8 +52,12 @@ not converge towards the experiment's 0.63: at H/20 the simulated P1 rises slowl
 0.47 (5.5-6) where the experiment holds 0.53-0.58 from the impact on (a probe radius of d0 instead of r_e gives
 the same), i.e. less water piles against the wall early -- the same thin, fast surge tongue that puts the front of
 tests/validation/test_mps_dam_break.py ~16 % ahead of Martin & Moyce (not isolated further).
-Peers on the same sensor (../shared/data/buchner_2002_dambreak_2d, mean over [3, 6]): the experiment 0.628, delta-SPH
-(Marrone et al. 2011, H/dx 320) 0.572, the PySPH and JAX-SPH curves 0.620 / 0.626: we are ~40 % low.  What it is
+References on the same sensor (../shared/data/buchner_2002_dambreak_2d, time-weighted mean over [3, 6], trapezoidal
+in t; the 0.63 above is the plain mean of the digitised experimental points, which crowd at the peaks): the
+experiment 0.563 (the PySPH and JAX-SPH copies of it, at 0.12 m, 0.568 / 0.562); weakly compressible delta-SPH
+(Marrone et al. 2011) 0.544 / 0.541 / 0.549 at H/dx 40 / 80 / 320; incompressible delta-SPH (De Courcy et al. 2024,
+their sensor at 160 mm) 0.376.  Ours (0.33-0.38 at H/20-H/60) sits with the incompressible solver and ~35 % below
+the experiment and the weakly compressible one, whose level is already converged at H/40.  What it is
 not (2026-12-22 evening, ``benchmarks/mps_standing_wave_study.py --dam-break-wall``, one thread, H/20; defaults
 0.333 that day): mixed_gamma 0.05 / 0.1 (a faster re-compaction of aerated water) 0.333 / 0.336; collision null
 0.342; wall_guard null 0.333 (identical run); spurious free-surface flags inside the pile (a /tmp script flagged a
