@@ -4,8 +4,9 @@ Asserted (issue 2, "Must show"): the run goes through the impact to t = 1.5 s wi
 raised), no escaped particle, the fluid count unchanged, and dt never below 1e-5 s (``m.last_dt``); plus one loose
 physical sanity bound: the mean P1 pressure over t sqrt(g/H) in [3, 6] (after the impact, water piled against
 the wall above the sensor) lies between 0.2 rho g H (water reached and stayed over the sensor) and 2 rho g H
-(the stagnation pressure rho U^2 / 2 of the fastest surge, U = 2 sqrt(g H), Ritter).  The experiment's mean
-there is 0.63.
+(the stagnation pressure rho U^2 / 2 of the fastest surge, U = 2 sqrt(g H), Ritter).  The experiment's time mean
+there is 0.563 (the "0.63" / "0.628" of the older notes below is the plain mean of its digitised points, which
+crowd at the peaks; the test prints the time mean since 2026-12-22).
 
 Reported only (``pytest -s``): the P1 peak, raw and smoothed over a window of 0.1 in t sqrt(g/H) (a crude stand-in
 for a transducer's finite response), its time, the impact time (first p > 0.05 rho g H), against Buchner's
@@ -75,6 +76,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from scipy.integrate import trapezoid
 
 from coupling.scene import load_scene
 from mps.kernels.kinds import FLUID
@@ -143,7 +145,10 @@ def test_p1_against_buchner(run):
     k1 = int(np.argmax(first[:, 1]))
     win = (tau >= 3.0) & (tau <= 6.0)
     ewin = (exp[:, 0] >= 3.0) & (exp[:, 0] <= 6.0)
-    mean_s, mean_e = float(p[win].mean()), float(exp[ewin, 1].mean())
+    # the MPS series is sampled evenly, the digitised experiment is not (its points crowd at the peaks): both as
+    # time means, the experiment's by the trapezoidal rule (0.563; the plain mean of its points is 0.628)
+    te, pe = exp[ewin, 0], exp[ewin, 1]
+    mean_s, mean_e = float(p[win].mean()), float(trapezoid(pe, te) / (te[-1] - te[0]))
     _, (pk1, tk1), (pk1s, tk1s) = _impact_and_peak(tau[tau < 4.0], p[tau < 4.0])
     print(f"\nP1 p/(rho g H) vs t sqrt(g/H): MPS impact {on_s:.3f}, raw peak {pk_s:.3f} at {tk_s:.3f}, smoothed "
           f"(0.1) peak {pks_s:.3f} at {tks_s:.3f}; first impact (< 4): raw {pk1:.3f} at {tk1:.3f}, "
