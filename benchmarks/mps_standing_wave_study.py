@@ -186,7 +186,7 @@ from coupling.sweep import set_dotted
 from mps.errors import Diverged
 from mps.kernels import explicit as kx
 from mps.kernels.gradient_corrected import gradient_corrected
-from mps.kernels.kinds import DUMMY, FLUID
+from mps.kernels.kinds import DUMMY, FLUID, WALL
 from mps.model import MPSModel
 from mps.options import NearField, Pressure
 
@@ -472,7 +472,11 @@ def run_dam_break(sets: list[str], gradient: str | None = None) -> str:
 def run_dam_break_wall(sets: list[str], gradient: str | None = None) -> str:
     """cases/dam_break_wall.yaml (1.5 s, violent impact on the right wall) with the same overrides, measured as
     tests/validation/test_mps_dam_break_wall.py does: fluid count (nothing may be lost), min dt, max fluid
-    speed (and when), P1 mean over t sqrt(g/H) in [3, 6] (experiment 0.63) and the first-impact raw peak."""
+    speed (and when), P1 mean over t sqrt(g/H) in [3, 6] (experiment: 0.563 as a time mean) and the first-impact
+    raw peak; and the momentum balance of the impact: the impulse of the pressure on the right wall's face (the
+    first column of wall particles, sum p d0 per unit width) over t sqrt(g/H) in [2, 6], against what the fluid's
+    horizontal momentum says the walls gave it (-dP_x plus the left wall's face impulse, counted the same way;
+    the floor takes no horizontal force).  1 for pressures consistent with the motion they drive."""
     from coupling.scene import load_scene
     from tests.validation.test_mps_dam_break_wall import CASE
 
@@ -485,6 +489,9 @@ def run_dam_break_wall(sets: list[str], gradient: str | None = None) -> str:
         m.gradient = make_gradient(gradient)
     n0 = int(np.count_nonzero(m.particles.kind == FLUID))
     min_dt, vmax, t_vmax = np.inf, 0.0, 0.0
+    d0, rho = m.d0, nf.fluid.density_kg_m3
+    x_lo, x_hi = nf.domain.x_min_m, nf.domain.x_max_m
+    book = []  # (t, fluid momentum P_x, right-face force, left-face force) per step, per unit width
     c = time.perf_counter()
     status = "ok"
     try:
@@ -496,6 +503,10 @@ def run_dam_break_wall(sets: list[str], gradient: str | None = None) -> str:
             v = float(np.sqrt(P.vx[f] ** 2 + P.vz[f] ** 2).max())
             if v > vmax:
                 vmax, t_vmax = v, m.t
+            solid = (P.kind == WALL) & (P.z > nf.domain.z_min_m)
+            right = solid & (P.x > x_hi) & (P.x < x_hi + d0)
+            left = solid & (P.x < x_lo) & (P.x > x_lo - d0)
+            book.append((m.t, rho * d0 * d0 * P.vx[f].sum(), d0 * P.p[right].sum(), d0 * P.p[left].sum()))
     except Diverged as e:
         status = f"DIVERGED at t={m.t:.3f}: {str(e)[:80]}"
     wall = time.perf_counter() - c
@@ -508,10 +519,21 @@ def run_dam_break_wall(sets: list[str], gradient: str | None = None) -> str:
     first = tau < 4.0
     k1 = int(np.argmax(np.where(first, p, -np.inf)))
     label = " ".join(sets + ([f"gradient*={gradient}"] if gradient else [])) or "defaults"
+    bt, px, fr, fl = np.array(book).T
+    btau = bt * np.sqrt(nf.fluid.gravity_m_s2 / Hc)
+    bs = np.flatnonzero((btau >= 2.0) & (btau <= 6.0))
+    if bs.size > 1:
+        i0, i1 = bs[0], bs[-1]
+        step = np.diff(bt)[i0:i1]
+        i_right, i_left = (fr[i0 + 1:i1 + 1] * step).sum(), (fl[i0 + 1:i1 + 1] * step).sum()
+        balance = i_right / (px[i0] - px[i1] + i_left)
+    else:
+        balance = np.nan
     return (f"dam break wall {label} | t {m.t:.3f} s | fluid {n_f}/{n0} (n_fluid probe min "
             f"{int(ds.n_fluid.values.min())}) | min dt {min_dt:.3e} s | max fluid speed {vmax:.2f} m/s at t "
             f"{t_vmax:.3f} s | P1/rho g H mean [3, 6] {p[win].mean() if win.any() else np.nan:.3f}, first-impact "
-            f"raw peak {p[k1]:.3f} at {tau[k1]:.3f} | steps {m.step_count} | wall {wall:.1f} s | {status}")
+            f"raw peak {p[k1]:.3f} at {tau[k1]:.3f} | right-wall impulse / momentum balance [2, 6] {balance:.3f} | steps "
+            f"{m.step_count} | wall {wall:.1f} s | {status}")
 
 
 def run_nest_ci(sets: list[str], gradient: str | None = None) -> str:

@@ -68,6 +68,13 @@ half-lattice gives 0.43 on its top row, 0.07 on the second) 0.316 / 0.354.  A sn
 shows the pile against the wall 0.7-0.9 m high but loose (strips one d0 wide hold 6-20 particles where a full one
 holds 23-30, many at n 0.75-0.97 n0 and p = 0), rising at ~2 m/s: the water reaches the wall as a thin tongue
 and climbs it as a sheet instead of piling up.
+The gradient model moves P1 and the momentum balance (``--dam-break-wall`` prints both; balance = the impulse of
+the pressure on the right wall's face, first column of wall particles, over t sqrt(g/H) in [2, 6], against the
+fluid's momentum change plus the left face's impulse): H/20 corrected (default) 0.333 / 0.790, standard 0.382 /
+0.852, antisymmetric 0.431 / 0.906; H/40 0.325 / 0.892, 0.361 / 0.903, 0.406 / 0.971; antisymmetric on the fluid
+particles with a wall neighbour and corrected elsewhere (a /tmp script) H/20 0.397.  So the default's wall pressure
+carries 10-20 % less than the momentum it takes out of the flow (the corrected gradient is not momentum-conserving),
+and even the momentum-conserving form leaves P1 ~25 % below the experiment.
 """
 
 from __future__ import annotations
