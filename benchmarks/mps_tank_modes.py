@@ -67,6 +67,12 @@ So at 3.5 the density term's lattice target compacts the shifted packing (the 3.
 loss comes with half the wave gain: without it the mode keeps 0.943-0.950 per period against 0.926-0.938 at 3.1, a
 gain of about one realisation's scatter.  A calibrated target (n0 / 1.007) would be a fitted constant for one kernel
 radius and one shifting strength, so r_e 3.5 stays an option and nothing of this went into mps/.
+Two more script-level leads, same evening and measure (``mode 2.0 0.3 0.02 0.03``, one thread; this realisation of
+the defaults 0.926, w/omega_lin 1.018): a hysteresis on the free-surface flag (once free, a particle stays free
+until n* > 0.99 n0) cuts the flag switches from 2.19 to 0.26 per step and gives 0.938 (1.011), and in ``still``
+the top rows' rms speed stays 0.04-0.06 m/s as without it: the switches feed neither the loss nor the jitter.  The
+repulsion of the corrected gradient against a constant background instead of the local pressure range (p_hat_i =
+p_i - P_b, P_b = 0.3 / 1 / 3 rho g d0; 3 also as min(p_hat_i, p_i - P_b)): 0.932 / 0.928 / 0.869 (0.868).
 
 Measured 2026-12-18 (one thread, two runs at a time; defaults; "x / y" = dt_max 1.0 / 0.99 ms, i.e. two
 realisations):
