@@ -7,6 +7,8 @@
 # Reference: pressure sensor P1 on the right wall centred at y = 0.160 m above the floor, p / (rho g H) against
 #   t sqrt(g/H) (tests/data/buchner_2002_dambreak_2d, experiment; impact at t sqrt(g/H) ~ 2.47, first peak
 #   ~ 0.69 at 2.77).  Checked by tests/validation/test_mps_dam_break_wall.py.
+# Probe F_right: horizontal force per unit width on the impacted face (N/m; mean 0.43 rho g H^2 / 2 over
+#   t sqrt(g/H) in [3, 6] on 2026-12-22, read with the gradient caveat of README "Known limits").
 # Resolution: coarse, d0 = H/20 = 0.03 m (800 fluid particles) so that the test runs through the impact to 1.5 s.
 # Expected run time: about 15 s on one free core for 1.5 s (~1 500 steps); much more while numba threads share
 #   the cores with other jobs.
@@ -25,6 +27,7 @@ near_field:
     - box_m: [-0.2, 3.42, 2.4, 2.6]     # lid (see header)
   probes:
     - {kind: pressure, name: p1, x_m: 3.22, z_m: 0.16}
+    - {kind: wall_force, name: F_right, x_m: 3.22, z_min_m: 0.0, z_max_m: 2.4}   # N/m on the impacted face
     - {kind: front, name: front_x, origin_x_m: 0.0}
     - {kind: count, name: n_fluid}
   probe_interval_s: 0.002

@@ -244,7 +244,28 @@ class OvertoppingProbe(_Strict):
     direction: Literal["+x", "-x"] = "+x"
 
 
-Probe = Annotated[GaugeProbe | PressureProbe | FrontProbe | CountProbe | OvertoppingProbe,
+class WallForceProbe(_Strict):
+    """Horizontal force per unit width that the water exerts on a fixed vertical wall face at x = ``x_m``
+    between ``z_min_m`` and ``z_max_m``: the pressures of the wall's first particle column, each over d0 of
+    height, F = d0 sum_j p_j [N/m] (positive pushes the wall away from the water, on the side ``water_side``).
+    The wall pressure of the default corrected gradient carries 10-20 % less than the momentum an impact loses
+    at the wall (README "Known limits"); ``pressure.gradient: antisymmetric`` is consistent with it."""
+
+    kind: Literal["wall_force"]
+    name: str
+    x_m: float = Field(..., description="x of the wall face [m]")
+    z_min_m: float
+    z_max_m: float
+    water_side: Literal["-x", "+x"] = Field("-x", description="the side of the face the water is on")
+
+    @model_validator(mode="after")
+    def _range(self):
+        if self.z_max_m <= self.z_min_m:
+            raise ValueError(f"z_max_m = {self.z_max_m} must be above z_min_m = {self.z_min_m}")
+        return self
+
+
+Probe = Annotated[GaugeProbe | PressureProbe | FrontProbe | CountProbe | OvertoppingProbe | WallForceProbe,
                   Field(discriminator="kind")]
 
 
@@ -376,7 +397,8 @@ class NearField(_Strict):
             if p.name in names:
                 raise ValueError(f"probes[{k}].name '{p.name}' is used twice")
             names.add(p.name)
-            for attr, lo, hi in (("x_m", d.x_min_m, d.x_max_m), ("z_m", d.z_min_m, d.z_max_m)):
+            for attr, lo, hi in (("x_m", d.x_min_m, d.x_max_m), ("z_m", d.z_min_m, d.z_max_m),
+                                 ("z_min_m", d.z_min_m, d.z_max_m), ("z_max_m", d.z_min_m, d.z_max_m)):
                 v = getattr(p, attr, None)
                 if v is not None and not lo <= v <= hi:
                     raise ValueError(f"probes[{k}].{attr} = {v} must be inside the domain ({lo} … {hi} m)")

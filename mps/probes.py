@@ -1,4 +1,4 @@
-"""Measurements in the near field: wave gauges, pressure probes, surge front, particle count ledger.
+"""Measurements in the near field: wave gauges, pressure probes, wall forces, surge front, particle count ledger.
 
 Each probe is built from its scene entry and samples the model state; the model records samples every
 ``probe_interval_s`` (at the first step ending at or after each sample time; the recorded time is the actual
@@ -11,7 +11,7 @@ from __future__ import annotations
 import numpy as np
 
 from .kernels.kinds import FLUID, WALL
-from .options import CountProbe, FrontProbe, GaugeProbe, OvertoppingProbe, PressureProbe
+from .options import CountProbe, FrontProbe, GaugeProbe, OvertoppingProbe, PressureProbe, WallForceProbe
 
 SPRAY_FRACTION = 0.4
 
@@ -68,7 +68,7 @@ class ColumnGauge:
         self.d0 = model.d0
         self.depth0 = self._depth(model)
         if self.depth0 <= 0.0:
-            raise ValueError(f"near_field.probes[{index}] ({opt.name}): a column gauge needs water under "
+            raise ValueError(f"probes[{index}] ({opt.name}): a column gauge needs water under "
                              f"x = {opt.x_m:g} m at t = 0")
         self.eta0 = Gauge(opt, model).sample(model)
         self.comment = ("eta(0) + D(t) - D(0), D = d0 sum_j phi((x_j - x)/d0) over the fluid particles (cubic "
@@ -99,6 +99,41 @@ class Pressure:
         P = m.particles
         sel = (P.kind <= WALL) & ((P.x - self.x) ** 2 + (P.z - self.z) ** 2 < self.radius**2)
         return float(P.p[sel].mean()) if sel.any() else 0.0
+
+
+class WallForce:
+    """F = d0 sum_j p_j over the wall's first particle column behind the face (options.WallForceProbe).  The
+    column is found once, at the start (fixed walls do not move): the wall particles on the far side of x_m from
+    the water, in the z range, nearest to the face; the lattice puts their centres d0/2 to 3 d0/2 behind it
+    (geometry.escape_bounds)."""
+
+    units = "N m-1"
+    long_name = "horizontal force per unit width of the water on the wall face"
+    standard_name = None
+
+    def __init__(self, opt: WallForceProbe, model, index: int):
+        self.name = opt.name
+        P = model.particles
+        d0 = model.d0
+        self.d0 = d0
+        self.z0, self.z1 = opt.z_min_m, opt.z_max_m
+        behind = 1.0 if opt.water_side == "-x" else -1.0  # +1: the wall lies at x > x_m
+        depth = behind * (P.x - opt.x_m)
+        cand = (P.kind == WALL) & (depth > 0.0) & (depth < 1.5 * d0 + 1e-9 * d0) & (P.z >= self.z0) & (P.z <= self.z1)
+        if not cand.any():
+            raise ValueError(f"probes[{index}] ({opt.name}): no wall particle within 1.5 d0 behind the "
+                             f"face x = {opt.x_m} m (water on the {opt.water_side} side) between z = {self.z0} and "
+                             f"{self.z1} m")
+        self.x_col = float(P.x[cand][np.argmin(depth[cand])])
+        self.comment = (f"d0 x sum of the pressures of the wall particles at x = {self.x_col:g} m, "
+                        f"{self.z0:g} <= z <= {self.z1:g} m (the first column behind the face x = {opt.x_m:g} m)")
+        self.attrs = {"x_m": opt.x_m, "z_min_m": self.z0, "z_max_m": self.z1, "water_side": opt.water_side}
+
+    def sample(self, m) -> float:
+        P = m.particles
+        sel = ((P.kind == WALL) & (np.abs(P.x - self.x_col) < 0.25 * self.d0) & (P.z >= self.z0)
+               & (P.z <= self.z1))
+        return float(self.d0 * P.p[sel].sum())
 
 
 class Front:
@@ -172,5 +207,12 @@ _KINDS = {GaugeProbe: Gauge, PressureProbe: Pressure, FrontProbe: Front, CountPr
 
 
 def build_probes(options, model) -> list:
-    return [ColumnGauge(p, model, k) if isinstance(p, GaugeProbe) and p.method == "column"
-            else _KINDS[type(p)](p, model) for k, p in enumerate(options)]
+    out = []
+    for k, p in enumerate(options):
+        if isinstance(p, GaugeProbe) and p.method == "column":
+            out.append(ColumnGauge(p, model, k))
+        elif isinstance(p, WallForceProbe):
+            out.append(WallForce(p, model, k))
+        else:
+            out.append(_KINDS[type(p)](p, model))
+    return out

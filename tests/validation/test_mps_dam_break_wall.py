@@ -162,5 +162,9 @@ def test_p1_against_buchner(run):
           f"smoothed {pk1s:.3f} at {tk1s:.3f}; mean over [3, 6] {mean_s:.3f}")
     print(f"Buchner experiment: impact {on_e:.3f}, first-impact peak {first[k1, 1]:.3f} at {first[k1, 0]:.3f}, "
           f"overall peak {pk_e:.3f} at {tk_e:.3f}, mean over [3, 6] {mean_e:.3f}")
+    H = nf.fluid_regions[0].box_m[3]
+    f_right = m.probes_dataset().F_right.values / (nf.fluid.density_kg_m3 * nf.fluid.gravity_m_s2 * H * H / 2)
+    print(f"right-wall force F / (rho g H^2 / 2) (wall_force probe F_right): mean over [3, 6] {f_right[win].mean():.3f}, "
+          f"peak {f_right.max():.3f} at {tau[int(np.argmax(f_right))]:.3f}")
     assert tau[-1] >= 6.0 and win.sum() > 100
     assert 0.2 <= mean_s <= 2.0

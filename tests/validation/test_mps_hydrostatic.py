@@ -10,6 +10,9 @@ pressure stage at r_k (2026-12-18); 0.9811, std 0.0023 without the clamp of nega
 particle row alone predicts rho g (h - d0/2) = 0.990 rho g h.  The noise guard below is the measured level with
 a margin (regression guard, not a target).  For the record: the same tank 0.4 m wide and 0.3 m deep (h/d0 = 30)
 gave 0.979-0.981, i.e. just outside 2 % (the d0/2 offset alone is 1.7 % there); hence h/d0 = 50 for the case.
+The right wall's face force (a wall_force probe added here; passive, so the run is the case's own) reads 0.9772
+of rho g h^2 / 2 (std 0.0052) on 2026-12-22, against 0.980 from the d0/2 offset alone; asserted within 4 %, twice
+the pressure's 2 % since F goes as h^2.
 """
 
 from __future__ import annotations
@@ -22,6 +25,7 @@ import pytest
 from coupling.scene import load_scene
 from mps.kernels.kinds import FLUID
 from mps.model import MPSModel
+from mps.options import WallForceProbe
 
 CASE = Path(__file__).resolve().parents[2] / "cases" / "hydrostatic_tank.yaml"
 NOISE_GUARD = 0.012  # measured 0.0027-0.0033 (and 0.015-0.036 with the earlier AMG solver) -> margin
@@ -31,6 +35,10 @@ NOISE_GUARD = 0.012  # measured 0.0027-0.0033 (and 0.015-0.036 with the earlier 
 def run():
     scene, _ = load_scene(CASE)
     nf = scene.near_field
+    # a force probe on the right wall's face (passive: the run is the case's own)
+    face = WallForceProbe(kind="wall_force", name="F_right", x_m=nf.domain.x_max_m, z_min_m=nf.domain.z_min_m,
+                          z_max_m=nf.domain.z_max_m, water_side="-x")
+    nf = nf.model_copy(update={"probes": [*nf.probes, face]})
     m = MPSModel(nf)
     n0 = int(np.count_nonzero(m.particles.kind == FLUID))
     while m.t < m.t_end:
@@ -76,3 +84,19 @@ def test_still_surface(run):
     eta = m.probes_dataset().eta_mid.values
     print(f"\nsurface gauge: min {eta.min() * 1e3:.2f} mm, max {eta.max() * 1e3:.2f} mm (d0 = {m.d0 * 1e3:.0f} mm)")
     assert np.abs(eta).max() < m.d0
+
+
+def test_wall_force_within_four_percent(run):
+    """The horizontal force on the right wall's face (mps/probes.WallForce) against rho g h^2 / 2 over the last
+    second.  F goes as h^2, so the issue's 2 % on a pressure is 4 % on the force; the d0/2 offset of the top row
+    alone predicts (1 - d0/(2h))^2 = 0.980."""
+    nf, m, _ = run
+    ds = m.probes_dataset()
+    h = nf.fluid_regions[0].box_m[3]
+    f_ref = nf.fluid.density_kg_m3 * nf.fluid.gravity_m_s2 * h * h / 2.0
+    last = ds.F_right.where(ds.time >= m.t - 1.0, drop=True).values / f_ref
+    mean, std = float(last.mean()), float(last.std())
+    print(f"\nhydrostatic tank: right-wall force / (rho g h^2 / 2) over the last second: mean {mean:.4f}, std {std:.4f} "
+          f"(d0/2 offset predicts {(1 - m.d0 / (2 * h)) ** 2:.4f})")
+    assert last.size > 100
+    assert abs(mean - 1.0) <= 0.04
