@@ -30,7 +30,8 @@
 # Probes: overtopping counters on the crest line (seaward face x = 3.9 m) and at the apron end (x = 4.3 m), both
 # counting fluid above z = 0.29 m = the centre of the top wall row (only fluid over the crest can cross there;
 # a one-particle film on the crest sinks by ~d0/2 into the top row, a counter at 0.305 m would miss it); gauges
-# 0.3 m from the paddle, 1 and 0.5 wavelengths and 5 cm in front of the wall; the fluid-particle count.
+# 0.3 m from the paddle, 1 and 0.5 wavelengths and 5 cm in front of the wall; the fluid-particle count; F_wall,
+# the horizontal force per unit width on the seawall face from the bed (z = 0.13 m) to the crest (N/m).
 # On the lattice the crest face sits at z = 0.30 m (top wall row + d0/2): the effective freeboard is 0.020 m
 # at d0 = 0.02 m, the design 0.025 m only at d0 = 0.005 m (override particle_spacing_m for a fine run: ~35 000
 # fluid particles, hours).
@@ -110,6 +111,7 @@ near_field:
   probes:
     - {kind: overtopping, name: q_crest, x_m: 3.9, crest_z_m: 0.29}
     - {kind: overtopping, name: q_apron_end, x_m: 4.3, crest_z_m: 0.29}
+    - {kind: wall_force, name: F_wall, x_m: 3.9, z_min_m: 0.12, z_max_m: 0.305}   # N/m on the seawall face
     - {kind: gauge, name: g_paddle, x_m: 0.3, still_water_level_m: 0.28}
     - {kind: gauge, name: g_1L, x_m: 1.9, still_water_level_m: 0.28}
     - {kind: gauge, name: g_half_L, x_m: 2.95, still_water_level_m: 0.28}

@@ -64,6 +64,7 @@ near_field:
   probes:
     - {kind: overtopping, name: q_crest, x_m: 48.0, crest_z_m: 6.825}
     - {kind: overtopping, name: q_apron_end, x_m: 63.0, crest_z_m: 6.525}
+    - {kind: wall_force, name: F_wall, x_m: 48.0, z_min_m: 1.2, z_max_m: 6.9}   # N/m on the seawall face
     - {kind: gauge, name: g_paddle, x_m: 5.0, still_water_level_m: 5.4}
     - {kind: gauge, name: g_mid, x_m: 24.0, still_water_level_m: 5.4}
     - {kind: gauge, name: g_wall, x_m: 47.0, still_water_level_m: 5.4}

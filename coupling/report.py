@@ -18,7 +18,9 @@ and writes into ``DIR/report/``: ``gauges.png``, ``overtopping.png``, ``snapshot
 ``summary.md`` and ``summary.csv`` with, per counter: incident Hm0 and T_m-1,0 at the toe, toe
 depth, seabed slope, freeboard Rc, the simulated mean rate q with its 95 % interval (bootstrap over
 waves) and number of overtopping waves, the EurOtop (2018) prediction with the branch used, the
-Goda (2009) prediction, and the ratios q_sim / q_formula.
+Goda (2009) prediction, and the ratios q_sim / q_formula.  When probes.nc has wall_force probes (units
+``N m-1``), ``forces.csv`` and a table in summary.md give each one's mean, largest value and mean per-wave peak
+over the same window (:func:`wall_force_stats`).
 
 Simulated q: the cumulative volume V(t) over the analysis window [t_skip, t_end] (t_skip default:
 the larger of the nest ramp and 20 % of the record), q = (V(t_end) - V(t_skip)) / (t_end - t_skip).
@@ -257,6 +259,26 @@ class RunAnalysis:
     rows: list  # per counter: dict(counter, rate: OvertoppingRate, Rc, eurotop, goda)
 
 
+FORCE_UNITS = "N m-1"
+
+
+def wall_force_stats(time, force, t_from: float, wave_period: float) -> dict:
+    """Statistics of a wall-force series (mps/probes.WallForce, N/m) over t >= t_from: the mean, the largest
+    sample and its time, and the mean over consecutive windows of one wave period of each window's largest value
+    (whole windows only; the per-wave peak load)."""
+    time = np.asarray(time, float)
+    force = np.asarray(force, float)
+    w = time >= t_from
+    t, f = time[w], force[w]
+    if t.size == 0:
+        raise ValueError(f"no wall-force sample after t = {t_from:g} s")
+    k = int(np.argmax(f))
+    n_win = int((t[-1] - t[0]) // wave_period)
+    peaks = [f[(t >= t[0] + j * wave_period) & (t < t[0] + (j + 1) * wave_period)].max() for j in range(n_win)]
+    return {"mean": float(f.mean()), "max": float(f[k]), "t_max": float(t[k]), "waves": n_win,
+            "mean_wave_peak": float(np.mean(peaks)) if peaks else float("nan")}
+
+
 def _check_overrides(**values) -> None:
     for key, v in values.items():
         if v is not None and not (math.isfinite(v) and v > 0):
@@ -490,6 +512,21 @@ def write_run_report(A: RunAnalysis) -> list[Path]:
         notes.append("- Goda 2009: h/H outside 0 … 6")
     if notes:
         lines += ["", *notes]
+    forces = [v for v in probes.data_vars if probes[v].attrs.get("units") == FORCE_UNITS]
+    if forces:
+        ftable = []
+        for name in forces:
+            st = wall_force_stats(t_nf, probes[name].values, t_skip, wave_T)
+            ftable.append([name, st["mean"], st["max"], st["t_max"], st["mean_wave_peak"], st["waves"]])
+        _write_csv(rdir / "forces.csv", ["probe", "mean_N_m", "max_N_m", "t_max_s", "mean_wave_peak_N_m", "waves"],
+                   ftable, written)
+        lines += ["", f"Wall forces per unit width over t = {_fmt(t_skip)} … {_fmt(t_end)} s (wall_force probes; the "
+                  "default corrected gradient under-reads impact loads by 10-20 %, README \"Known limits\"):", "",
+                  "| probe | mean [kN/m] | max [kN/m] | at t [s] | mean of the per-wave peaks [kN/m] | waves |",
+                  "|---|---|---|---|---|---|"]
+        for name, mean, fmax, tmax, peak, nw in ftable:
+            lines.append(f"| {name} | {_fmt(mean / 1e3, '.4g')} | {_fmt(fmax / 1e3, '.4g')} | {_fmt(tmax, '.4g')} | "
+                         f"{_fmt(peak / 1e3, '.4g')} | {nw} |")
     lines += ["", "Files: " + ", ".join(q.name for q in written if q.suffix == ".png")]
     p = rdir / "summary.md"
     p.write_text("\n".join(lines) + "\n")

@@ -10,7 +10,7 @@ import pytest
 import xarray as xr
 
 from coupling.formulas import eurotop2018_vertical, goda2009_vertical, spectral_parameters
-from coupling.report import make_report, overtopping_rate, regular_wave_height
+from coupling.report import make_report, overtopping_rate, regular_wave_height, wall_force_stats
 
 T_START = 10.0  # far-field time of near-field t = 0
 DUR = 60.0
@@ -242,3 +242,38 @@ def test_report_cli_regular_flags(tmp_path, capsys):
     assert float(r["H_formula_m"]) == 0.09 and float(r["T_formula_s"]) == 1.7
     assert main(["report", str(tmp_path), "--period", "0"]) == 2
     assert "period_s: must be > 0" in capsys.readouterr().err
+
+
+def test_wall_force_stats_of_a_known_series():
+    t = np.arange(0.0, 40.0, 0.01)
+    f = 1000.0 + 500.0 * np.cos(2 * np.pi * t / 2.0)  # peaks of 1500 at every multiple of 2 s
+    f[t == 31.0] = 4000.0  # one impact
+    st = wall_force_stats(t, f, 10.0, 2.0)
+    w = t >= 10.0
+    assert st["mean"] == pytest.approx(f[w].mean(), rel=1e-12)
+    assert st["max"] == 4000.0 and st["t_max"] == pytest.approx(31.0)
+    # whole windows from t = 10 s: [10, 12), ..., [36, 38) (the record ends at 39.99 s), each peaking at 1500 but
+    # [30, 32) at 4000
+    assert st["waves"] == 14
+    assert st["mean_wave_peak"] == pytest.approx((1500.0 * 13 + 4000.0) / 14, rel=1e-9)
+    with pytest.raises(ValueError, match="no wall-force sample after t = 50 s"):
+        wall_force_stats(t, f, 50.0, 2.0)
+
+
+def test_report_lists_wall_forces(tmp_path):
+    t, V, tf, eta_f = _write_run(tmp_path, np.full(37, 1e-4))
+    with xr.open_dataset(tmp_path / "probes.nc") as ds:
+        ds = ds.load()
+    F = 2000.0 + 800.0 * np.maximum(np.cos(2 * np.pi * t / TW), 0.0)
+    ds["F_wall"] = ("time", F, dict(units="N m-1", long_name="horizontal force per unit width"))
+    ds.to_netcdf(tmp_path / "probes.nc", mode="w")
+    files = make_report(tmp_path)
+    assert "forces.csv" in {p.name for p in files}
+    with open(tmp_path / "report" / "forces.csv") as f:
+        rows = list(csv.DictReader(f))
+    assert len(rows) == 1 and rows[0]["probe"] == "F_wall"
+    assert float(rows[0]["mean_N_m"]) == pytest.approx(F[t >= 12.0].mean(), rel=1e-12)  # window from t_skip = 12 s
+    assert float(rows[0]["max_N_m"]) == pytest.approx(2800.0)
+    assert float(rows[0]["mean_wave_peak_N_m"]) <= 2800.0 + 1e-9
+    md = (tmp_path / "report" / "summary.md").read_text()
+    assert "| F_wall | " in md and "Wall forces per unit width" in md
