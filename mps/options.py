@@ -248,8 +248,10 @@ class WallForceProbe(_Strict):
     """Horizontal force per unit width that the water exerts on a fixed vertical wall face at x = ``x_m``
     between ``z_min_m`` and ``z_max_m``: the pressures of the wall's first particle column, each over d0 of
     height, F = d0 sum_j p_j [N/m] (positive pushes the wall away from the water, on the side ``water_side``).
-    The wall pressure of the default corrected gradient carries 10-20 % less than the momentum an impact loses
-    at the wall (README "Known limits"); ``pressure.gradient: antisymmetric`` is consistent with it."""
+    Non-breaking waves: a standing wave's dynamic wall force is 0.97-0.99 of linear theory
+    (tests/validation/test_mps_standing_wave.py).  Impacts: the wall pressure of the default corrected gradient
+    carries 10-20 % less than the momentum the flow loses at the wall (README "Known limits");
+    ``pressure.gradient: antisymmetric`` is consistent with it."""
 
     kind: Literal["wall_force"]
     name: str

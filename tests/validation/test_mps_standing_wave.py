@@ -30,6 +30,15 @@ near field's main accuracy limit for waves: the nest loses wave height over the 
 The period comes out 7.3 % shorter than linear theory (1.223 s against 1.319 s; peaks of |A| half a period
 apart), not investigated yet.  The target tests were xfail(strict=True) until they passed (2026-12-18);
 a guard holds the measured damping level.
+
+Wall force (2026-12-22): wall_force probes on both walls (mps/probes.WallForce, passive: the run is the same bit for
+bit, checked against the test without them).  The first-harmonic amplitude of F_left - F_right is 0.975 of linear
+theory 2 rho g eta_a tanh(kh) / k, eta_a = 23.5 mm the surface amplitude of the wave that is there (from the mode's
+velocity amplitude); 0.968 / 0.987 at dt_max 1.05 / 0.95 ms (ratio per period 0.973 / 0.964).  Against the nominal
+a = 3 cm it would read 0.765: the still cosine start on the 2 cm staircase makes a wave of ~0.8 a.  So the default
+corrected gradient gets the wall load of a non-breaking wave right to ~3 %; its 10-20 % under-read is an impact
+effect (tests/validation/test_mps_dam_break_wall.py).  This realisation's damping ratio is 0.962 per period (the PPE
+tolerance 1e-5 of 2026-12-22 and earlier round-off changes: other realisations than MEASURED's).
 """
 
 from __future__ import annotations
@@ -62,7 +71,11 @@ def scene() -> NearField:
         "fluid_regions": [{"polygon_m": poly}],
         "walls": [{"box_m": [-0.1, 0.0, -0.1, 0.8]}, {"box_m": [L_TANK, L_TANK + 0.1, -0.1, 0.8]},
                   {"box_m": [-0.1, L_TANK + 0.1, -0.1, 0.0]}],
-        "probes": [{"kind": "count", "name": "n_fluid"}],
+        "probes": [{"kind": "count", "name": "n_fluid"},
+                   {"kind": "wall_force", "name": "F_left", "x_m": 0.0, "z_min_m": 0.0, "z_max_m": 0.8,
+                    "water_side": "+x"},
+                   {"kind": "wall_force", "name": "F_right", "x_m": L_TANK, "z_min_m": 0.0, "z_max_m": 0.8,
+                    "water_side": "-x"}],
     })
 
 
@@ -77,12 +90,14 @@ def mode_amplitude(P, k: float = K) -> float:
 @pytest.fixture(scope="module")
 def mode():
     m = MPSModel(scene())
-    t, amp = [], []
+    t, amp, dF = [], [], []
+    f_left, f_right = m.probes[1], m.probes[2]
     while m.t < m.t_end:
         m.step()
         t.append(m.t)
         amp.append(mode_amplitude(m.particles))
-    t, amp = np.array(t), np.array(amp)
+        dF.append(f_left.sample(m) - f_right.sample(m))
+    t, amp, dF = np.array(t), np.array(amp), np.array(dF)
     # |A| peaks once per half period; windows centred on the linear peak times (T/4 + n T/2)
     peaks, t_peaks = [], []
     for n in range(2 * PERIODS):
@@ -96,12 +111,35 @@ def mode():
     print(f"\nstanding wave h/d0 = {H / D0:.0f}, a = {A} m, {PERIODS} periods, {m.step_count} steps: peaks/first "
           f"{np.round(peaks / peaks[0], 3).tolist()}, amplitude ratio per period {ratio:.3f} (target >= {TARGET}), "
           f"period {t_sim:.4f} s vs linear {T_LIN:.4f} s")
-    return ratio, t_sim, m
+    # the walls: F_left - F_right (the antisymmetric, first-order part of the wall forces) against linear theory,
+    # 2 rho g eta_a tanh(kh) / k, eta_a the surface amplitude at the walls of the wave that is there: the mode's
+    # velocity amplitude times sinh(kh) / w (linear kinematics at the mode's own w; the still cosine start on the
+    # lattice's staircase makes a wave of ~0.8 a).  Both signals fitted by least squares to
+    # exp(-sigma t) (c cos w t + d sin w t) + e with w = 2 pi / t_sim and sigma from the ratio per period, after
+    # the first quarter period (the start rings the pressure)
+    w_s, sigma = 2 * np.pi / t_sim, -np.log(ratio) / t_sim
+    sel = t >= T_LIN / 4
+    env = np.exp(-sigma * t[sel])
+    basis = np.column_stack([env * np.cos(w_s * t[sel]), env * np.sin(w_s * t[sel]), np.ones(sel.sum())])
+
+    def fit_amplitude(y):
+        coef = np.linalg.lstsq(basis, y[sel], rcond=None)[0]
+        return float(np.hypot(coef[0], coef[1])), float(np.std(y[sel] - basis @ coef))
+
+    f_amp, f_res = fit_amplitude(dF)
+    u_amp, _ = fit_amplitude(amp)
+    eta_a = u_amp * np.sinh(K * H) / w_s
+    f_theory = 2 * 1000.0 * G * eta_a * np.tanh(K * H) / K
+    wall = f_amp / f_theory
+    print(f"wall force F_left - F_right: first-harmonic amplitude {f_amp:.1f} N/m (fit residual rms {f_res:.1f}) / "
+          f"linear theory {f_theory:.1f} N/m at the mode's surface amplitude {eta_a * 1e3:.1f} mm = {wall:.3f} "
+          f"({f_amp / (2 * 1000.0 * G * A * np.tanh(K * H) / K):.3f} against the nominal a = {A} m)")
+    return ratio, t_sim, m, wall
 
 
 def test_first_mode_oscillates(mode):
     """Sanity (not accuracy): the signal is the first mode (period within 15 % of linear), nothing lost."""
-    _, t_sim, m = mode
+    _, t_sim, m, _ = mode
     assert abs(t_sim / T_LIN - 1) < 0.15
     assert np.count_nonzero(m.particles.kind == FLUID) == m.n_fluid0
 
@@ -109,17 +147,25 @@ def test_first_mode_oscillates(mode):
 def test_period_target(mode):
     """Met since particle shifting: 1.8 % short (1.295 s vs 1.319 s); 2.4 % without, 2.0 % first corrected form,
     7.3 % antisymmetric gradient."""
-    _, t_sim, _ = mode
+    _, t_sim, _, _ = mode
     assert abs(t_sim / T_LIN - 1) < 0.02  # ka = 0.09: the nonlinear correction of the period is ~0.5 %
 
 
 def test_damping_guard(mode):
-    ratio, _, _ = mode
+    ratio, _, _, _ = mode
     assert ratio > GUARD  # regression guard at the measured level, not a target
 
 
 def test_damping_target(mode):
     """Met since particle shifting: 0.952 per period (0.884 without, 0.937 first corrected form, 0.64
     antisymmetric gradient)."""
-    ratio, _, _ = mode
+    ratio, _, _, _ = mode
     assert ratio >= TARGET
+
+
+def test_wall_force_against_linear_theory(mode):
+    """The dynamic wall force of the standing wave (wall_force probes on both walls): the first-harmonic amplitude
+    of F_left - F_right within 10 % of linear theory 2 rho g eta_a tanh(kh) / k for the wave's own amplitude
+    eta_a (10 %: the wave-height tolerance of the nest, the force being linear in the height)."""
+    *_, wall = mode
+    assert abs(wall - 1.0) <= 0.10
