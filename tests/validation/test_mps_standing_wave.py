@@ -38,7 +38,7 @@ velocity amplitude); 0.968 / 0.987 at dt_max 1.05 / 0.95 ms (ratio per period 0.
 a = 3 cm it would read 0.765: the still cosine start on the 2 cm staircase makes a wave of ~0.8 a.  So the default
 corrected gradient gets the wall load of a non-breaking wave right to ~3 %; its 10-20 % under-read is an impact
 effect (tests/validation/test_mps_dam_break_wall.py).  This realisation's damping ratio is 0.962 per period (the PPE
-tolerance 1e-5 of 2026-12-22 and earlier round-off changes: other realisations than MEASURED's).
+tolerance 1e-5 of 2026-12-22 and earlier round-off changes: other realisations than the 0.983 of 12-19).
 """
 
 from __future__ import annotations
@@ -56,7 +56,8 @@ OMEGA = np.sqrt(G * K * np.tanh(K * H))
 T_LIN = 2 * np.pi / OMEGA
 PERIODS = 2
 TARGET = 0.95
-MEASURED = 0.983  # amplitude ratio per period, this test (2 periods), without the clamp of negative pressures (the
+MEASURED = 0.962  # amplitude ratio per period, this test (2 periods), 2026-12-22 (PPE tolerance 1e-5; 0.973 / 0.964 at
+# dt_max 1.05 / 0.95 ms); 0.983 without the clamp of negative pressures (the
 # default since 2026-12-19); 0.982 with it at r_k (theta = 0, 2026-12-18 evening); 0.952 at r* with shifting + corrected gradient s = 1 (2026-12-18);
 # 0.884 without shifting (s = 2, 2026-12-16), 0.937 first corrected form, 0.636 antisymmetric
 GUARD = 0.90  # the measured level less the spread of dt perturbations (+-0.05, benchmarks/mps_standing_wave_study.py)
