@@ -276,7 +276,27 @@ def wall_force_stats(time, force, t_from: float, wave_period: float) -> dict:
     n_win = int((t[-1] - t[0]) // wave_period)
     peaks = [f[(t >= t[0] + j * wave_period) & (t < t[0] + (j + 1) * wave_period)].max() for j in range(n_win)]
     return {"mean": float(f.mean()), "max": float(f[k]), "t_max": float(t[k]), "waves": n_win,
-            "mean_wave_peak": float(np.mean(peaks)) if peaks else float("nan")}
+            "mean_wave_peak": float(np.mean(peaks)) if peaks else float("nan"), "peaks": np.array(peaks),
+            "samples": int(f.size)}
+
+
+def pool_wall_forces(analyses: list) -> list[dict]:
+    """The wall_force probes present in every member, pooled as one long record: the sample-weighted mean of the
+    members' means over their q windows, the largest value (and which member), and the mean of all members'
+    per-wave peaks (:func:`wall_force_stats` per member)."""
+    names = [v for v in analyses[0].probes.data_vars if analyses[0].probes[v].attrs.get("units") == FORCE_UNITS]
+    out = []
+    for name in names:
+        if not all(name in a.probes.data_vars for a in analyses):
+            continue
+        st = [wall_force_stats(a.t_nf, a.probes[name].values, a.t_skip, a.wave_T) for a in analyses]
+        n = np.array([x["samples"] for x in st], float)
+        peaks = np.concatenate([x["peaks"] for x in st])
+        k = int(np.argmax([x["max"] for x in st]))
+        out.append(dict(probe=name, mean=float(np.dot(n, [x["mean"] for x in st]) / n.sum()), max=st[k]["max"],
+                        max_member=analyses[k].out_dir.name, t_max=st[k]["t_max"], waves=int(peaks.size),
+                        mean_wave_peak=float(peaks.mean()) if peaks.size else float("nan")))
+    return out
 
 
 def _check_overrides(**values) -> None:
@@ -641,8 +661,9 @@ def make_sweep_report(sweep_dir: str | Path, **kw) -> list[Path]:
     """``flume-nest report SWEEP_DIR``: the report of each member that ended ok (``mNNN/report``, as
     :func:`make_report`), and in ``SWEEP_DIR/report`` the members pooled (:func:`pool`): ``summary.md``,
     ``summary.csv`` (one ``pooled`` row per counter, then one row per member and counter) and
-    ``overtopping.png`` (each member's cumulative volume over its q window).  Keyword arguments as for
-    :func:`make_report`, applied to every member."""
+    ``overtopping.png`` (each member's cumulative volume over its q window), and with wall_force probes
+    ``forces.csv`` and a table (:func:`pool_wall_forces`).  Keyword arguments as for :func:`make_report`, applied
+    to every member."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -707,6 +728,19 @@ def make_sweep_report(sweep_dir: str | Path, **kw) -> list[Path]:
                      f"{_fmt(pr['q_high'], '.3e')} | {pr['n_overtopping']} / {pr['n_waves']} | {_fmt(row[14], '.3e')} "
                      f"| {row[15]} | {_fmt(row[16], '.3e')} | {_fmt(row[17], '.3g')} | {_fmt(row[18], '.3g')} | "
                      f"{_fmt(pr['member_eurotop_mean'], '.3e')} |")
+    forces = pool_wall_forces(analyses)
+    if forces:
+        _write_csv(rdir / "forces.csv", ["probe", "mean_N_m", "max_N_m", "max_member", "t_max_s", "mean_wave_peak_N_m",
+                                        "waves"],
+                   [[f["probe"], f["mean"], f["max"], f["max_member"], f["t_max"], f["mean_wave_peak"], f["waves"]]
+                    for f in forces], written)
+        lines += ["", "Wall forces per unit width, members pooled (wall_force probes over each member's q window):", "",
+                  "| probe | mean [kN/m] | max [kN/m] | in member, at t [s] | mean of the per-wave peaks [kN/m] | waves |",
+                  "|---|---|---|---|---|---|"]
+        for f in forces:
+            lines.append(f"| {f['probe']} | {_fmt(f['mean'] / 1e3, '.4g')} | {_fmt(f['max'] / 1e3, '.4g')} | "
+                         f"{f['max_member']}, {_fmt(f['t_max'], '.4g')} | {_fmt(f['mean_wave_peak'] / 1e3, '.4g')} | "
+                         f"{f['waves']} |")
     lines += ["", "Per member: summary.csv and mNNN/report/summary.md."]
     if skipped:
         lines += ["", "Not pooled (did not end ok): " + "; ".join(skipped)]

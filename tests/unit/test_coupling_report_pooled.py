@@ -10,7 +10,7 @@ import xarray as xr
 
 from coupling.cli import main
 from coupling.formulas import eurotop2018_vertical
-from coupling.report import analyse_run, make_sweep_report, pool
+from coupling.report import analyse_run, make_sweep_report, pool, pool_wall_forces, wall_force_stats
 from test_coupling_report import _write_run
 
 
@@ -132,3 +132,33 @@ def test_sweep_report_without_a_finished_member(tmp_path, capsys):
     err = capsys.readouterr().err.strip()
     assert len(err.splitlines()) == 1 and "sweep.csv: no member ended ok" in err
     assert not (tmp_path / "report").exists()
+
+
+def _add_force(d, scale):
+    f = d / "probes.nc"
+    with xr.open_dataset(f) as ds:
+        ds = ds.load()
+    t = ds["time"].values
+    ds["F_wall"] = ("time", scale * (1000.0 + 400.0 * np.cos(2 * np.pi * t / 1.6)), dict(units="N m-1"))
+    ds.to_netcdf(f, mode="w")
+
+
+def test_wall_forces_pooled(tmp_path):
+    a = _member(tmp_path, "m000", np.full(37, 1e-4))
+    b = _member(tmp_path, "m001", np.full(37, 1e-4))
+    _add_force(a, 1.0)
+    _add_force(b, 2.0)
+    A, B = analyse_run(a), analyse_run(b)
+    (f,) = pool_wall_forces([A, B])
+    sa = wall_force_stats(A.t_nf, A.probes["F_wall"].values, A.t_skip, A.wave_T)
+    sb = wall_force_stats(B.t_nf, B.probes["F_wall"].values, B.t_skip, B.wave_T)
+    assert f["mean"] == pytest.approx((sa["mean"] * sa["samples"] + sb["mean"] * sb["samples"])
+                                      / (sa["samples"] + sb["samples"]), rel=1e-12)
+    assert f["max"] == pytest.approx(sb["max"]) and f["max_member"] == "m001"
+    assert f["waves"] == sa["waves"] + sb["waves"]
+    assert f["mean_wave_peak"] == pytest.approx(np.concatenate([sa["peaks"], sb["peaks"]]).mean(), rel=1e-12)
+    _sweep_table(tmp_path, ["ok", "ok"])
+    files = make_sweep_report(tmp_path)
+    assert tmp_path / "report" / "forces.csv" in files
+    md = (tmp_path / "report" / "summary.md").read_text()
+    assert "Wall forces per unit width, members pooled" in md and "| F_wall |" in md and "m001" in md
