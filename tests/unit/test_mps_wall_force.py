@@ -61,6 +61,15 @@ def test_face_without_wall_is_refused():
         MPSModel(_tank(_force(0.6, "+x")))
 
 
+def test_moving_wall_is_refused():
+    d = _tank(_force(0.0, "+x")).model_dump(mode="json", exclude_unset=True)
+    d["walls"] = d["walls"][1:]  # the left wall becomes a paddle
+    d["wavemaker"] = {"region": {"box_m": [-0.1, 0.0, 0.0, 0.4]}, "still_water_level_m": 0.2, "max_back_m": 0.05,
+                      "max_forward_m": 0.05}
+    with pytest.raises(ValueError, match=r"probes\[0\] \(F\): the wall behind the face x = 0.0 m moves"):
+        MPSModel(NearField.model_validate(d))
+
+
 @pytest.mark.parametrize("z0, z1, match", [(0.2, 0.1, "z_max_m = 0.1 must be above z_min_m = 0.2"),
                                            (0.0, 0.5, r"probes\[0\].z_max_m = 0.5 must be inside the domain")])
 def test_bad_range_rejected(z0, z1, match):
