@@ -77,7 +77,8 @@ carries 10-20 % less than the momentum it takes out of the flow (the corrected g
 and even the momentum-conserving form leaves P1 ~25 % below the experiment.
 Also measured (H/20, defaults otherwise): surface_beta 0.9 / 0.8 0.367 / 0.381; the weak-compressibility term
 (``pressure.weak_compressibility``, c = 20 / 50 m/s) 0.324 / 0.361 (balance 0.778 / 0.803); P1 read from the wall's
-face column alone (a /tmp script) 0.32-0.37 by sensor height 2-6 d0: none closes the gap.
+face column alone (a /tmp script) 0.350 / 0.315 / 0.372 over a sensor half-height of d0 / 1.5 d0 / r_e (0.478 /
+0.432 / 0.458 antisymmetric): none closes the gap.
 """
 
 from __future__ import annotations
