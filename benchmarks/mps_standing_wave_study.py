@@ -186,9 +186,10 @@ from coupling.sweep import set_dotted
 from mps.errors import Diverged
 from mps.kernels import explicit as kx
 from mps.kernels.gradient_corrected import gradient_corrected
-from mps.kernels.kinds import DUMMY, FLUID, WALL
+from mps.kernels.kinds import DUMMY, FLUID
 from mps.model import MPSModel
-from mps.options import NearField, Pressure
+from mps.options import NearField, Pressure, WallForceProbe
+from mps.probes import WallForce
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
@@ -473,10 +474,11 @@ def run_dam_break_wall(sets: list[str], gradient: str | None = None) -> str:
     """cases/dam_break_wall.yaml (1.5 s, violent impact on the right wall) with the same overrides, measured as
     tests/validation/test_mps_dam_break_wall.py does: fluid count (nothing may be lost), min dt, max fluid
     speed (and when), P1 mean over t sqrt(g/H) in [3, 6] (experiment: 0.563 as a time mean) and the first-impact
-    raw peak; and the momentum balance of the impact: the impulse of the pressure on the right wall's face (the
-    first column of wall particles, sum p d0 per unit width) over t sqrt(g/H) in [2, 6], against what the fluid's
-    horizontal momentum says the walls gave it (-dP_x plus the left wall's face impulse, counted the same way;
-    the floor takes no horizontal force).  1 for pressures consistent with the motion they drive."""
+    raw peak; and the momentum balance of the impact: the impulse of the pressure on the right wall's face (an
+    mps.probes.WallForce over the domain's height: its first column of wall particles, sum p d0) over t sqrt(g/H)
+    in [2, 6], against what the fluid's horizontal momentum says the walls gave it (-dP_x plus the left wall's
+    face impulse, counted the same way; the floor takes no horizontal force).  1 for pressures consistent with
+    the motion they drive."""
     from coupling.scene import load_scene
     from tests.validation.test_mps_dam_break_wall import CASE
 
@@ -489,8 +491,10 @@ def run_dam_break_wall(sets: list[str], gradient: str | None = None) -> str:
         m.gradient = make_gradient(gradient)
     n0 = int(np.count_nonzero(m.particles.kind == FLUID))
     min_dt, vmax, t_vmax = np.inf, 0.0, 0.0
-    d0, rho = m.d0, nf.fluid.density_kg_m3
-    x_lo, x_hi = nf.domain.x_min_m, nf.domain.x_max_m
+    d0, rho, dom = m.d0, nf.fluid.density_kg_m3, nf.domain
+    right, left = (WallForce(WallForceProbe(kind="wall_force", name=f"F_{side}", x_m=x, z_min_m=dom.z_min_m,
+                                            z_max_m=dom.z_max_m, water_side=w), m, len(nf.probes))
+                   for side, x, w in (("right", dom.x_max_m, "-x"), ("left", dom.x_min_m, "+x")))
     book = []  # (t, fluid momentum P_x, right-face force, left-face force) per step, per unit width
     c = time.perf_counter()
     status = "ok"
@@ -503,10 +507,7 @@ def run_dam_break_wall(sets: list[str], gradient: str | None = None) -> str:
             v = float(np.sqrt(P.vx[f] ** 2 + P.vz[f] ** 2).max())
             if v > vmax:
                 vmax, t_vmax = v, m.t
-            solid = (P.kind == WALL) & (P.z > nf.domain.z_min_m)
-            right = solid & (P.x > x_hi) & (P.x < x_hi + d0)
-            left = solid & (P.x < x_lo) & (P.x > x_lo - d0)
-            book.append((m.t, rho * d0 * d0 * P.vx[f].sum(), d0 * P.p[right].sum(), d0 * P.p[left].sum()))
+            book.append((m.t, rho * d0 * d0 * P.vx[f].sum(), right.sample(m), left.sample(m)))
     except Diverged as e:
         status = f"DIVERGED at t={m.t:.3f}: {str(e)[:80]}"
     wall = time.perf_counter() - c

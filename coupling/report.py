@@ -257,6 +257,7 @@ class RunAnalysis:
     t_skip: float  # start of the q window [s, near-field time]
     wave_T: float  # length of one "wave" of the bootstrap [s]
     rows: list  # per counter: dict(counter, rate: OvertoppingRate, Rc, eurotop, goda)
+    forces: dict  # per wall_force probe: its wall_force_stats over [t_skip, t_end]
 
 
 FORCE_UNITS = "N m-1"
@@ -283,13 +284,12 @@ def wall_force_stats(time, force, t_from: float, wave_period: float) -> dict:
 def pool_wall_forces(analyses: list) -> list[dict]:
     """The wall_force probes present in every member, pooled as one long record: the sample-weighted mean of the
     members' means over their q windows, the largest value (and which member), and the mean of all members'
-    per-wave peaks (:func:`wall_force_stats` per member)."""
-    names = [v for v in analyses[0].probes.data_vars if analyses[0].probes[v].attrs.get("units") == FORCE_UNITS]
+    per-wave peaks (each member's :func:`wall_force_stats`, from :func:`analyse_run`)."""
     out = []
-    for name in names:
-        if not all(name in a.probes.data_vars for a in analyses):
+    for name in analyses[0].forces:
+        if not all(name in a.forces for a in analyses):
             continue
-        st = [wall_force_stats(a.t_nf, a.probes[name].values, a.t_skip, a.wave_T) for a in analyses]
+        st = [a.forces[name] for a in analyses]
         n = np.array([x["samples"] for x in st], float)
         peaks = np.concatenate([x["peaks"] for x in st])
         k = int(np.argmax([x["max"] for x in st]))
@@ -408,8 +408,10 @@ def analyse_run(out_dir: str | Path, *, toe: str | None = None, freeboard_m: flo
             if slope is not None and 0 <= slope < 0.37:
                 gd = goda2009_vertical(H_used, h_toe, Rc, slope)
         rows.append(dict(counter=c, rate=rate, Rc=Rc, eurotop=eo, goda=gd))
+    forces = {v: wall_force_stats(t_nf, probes[v].values, t_skip, wave_T)
+              for v in probes.data_vars if probes[v].attrs.get("units") == FORCE_UNITS}
     return RunAnalysis(out_dir, scene, probes, far_probes, gauges, t_nf, t_end, t0, toe_name, Hm0, Tm10, basis,
-                       H_used, T_used, h_how, t_how, h_toe, slope, t_skip, wave_T, rows)
+                       H_used, T_used, h_how, t_how, h_toe, slope, t_skip, wave_T, rows, forces)
 
 
 def make_report(out_dir: str | Path, *, toe: str | None = None, freeboard_m: float | None = None,
@@ -532,12 +534,9 @@ def write_run_report(A: RunAnalysis) -> list[Path]:
         notes.append("- Goda 2009: h/H outside 0 … 6")
     if notes:
         lines += ["", *notes]
-    forces = [v for v in probes.data_vars if probes[v].attrs.get("units") == FORCE_UNITS]
-    if forces:
-        ftable = []
-        for name in forces:
-            st = wall_force_stats(t_nf, probes[name].values, t_skip, wave_T)
-            ftable.append([name, st["mean"], st["max"], st["t_max"], st["mean_wave_peak"], st["waves"]])
+    if A.forces:
+        ftable = [[name, st["mean"], st["max"], st["t_max"], st["mean_wave_peak"], st["waves"]]
+                  for name, st in A.forces.items()]
         _write_csv(rdir / "forces.csv", ["probe", "mean_N_m", "max_N_m", "t_max_s", "mean_wave_peak_N_m", "waves"],
                    ftable, written)
         lines += ["", f"Wall forces per unit width over t = {_fmt(t_skip)} … {_fmt(t_end)} s (wall_force probes; the "

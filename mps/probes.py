@@ -125,19 +125,19 @@ class WallForce:
                              f"face x = {opt.x_m} m (water on the {opt.water_side} side) between z = {self.z0} and "
                              f"{self.z1} m")
         self.x_col = float(P.x[cand][np.argmin(depth[cand])])
-        col = cand & (np.abs(P.x - self.x_col) < 0.25 * d0)
-        if np.any(P.moving[col] != 0):
+        if np.any(P.moving[self._column(P)] != 0):
             raise ValueError(f"probes[{index}] ({opt.name}): the wall behind the face x = {opt.x_m} m moves (a "
                              "wavemaker or an inflow block); wall_force measures fixed walls only")
         self.comment = (f"d0 x sum of the pressures of the wall particles at x = {self.x_col:g} m, "
                         f"{self.z0:g} <= z <= {self.z1:g} m (the first column behind the face x = {opt.x_m:g} m)")
         self.attrs = {"x_m": opt.x_m, "z_min_m": self.z0, "z_max_m": self.z1, "water_side": opt.water_side}
 
+    def _column(self, P) -> np.ndarray:
+        return (P.kind == WALL) & (np.abs(P.x - self.x_col) < 0.25 * self.d0) & (P.z >= self.z0) & (P.z <= self.z1)
+
     def sample(self, m) -> float:
         P = m.particles
-        sel = ((P.kind == WALL) & (P.moving == 0) & (np.abs(P.x - self.x_col) < 0.25 * self.d0) & (P.z >= self.z0)
-               & (P.z <= self.z1))
-        return float(self.d0 * P.p[sel].sum())
+        return float(self.d0 * P.p[self._column(P) & (P.moving == 0)].sum())
 
 
 class Front:

@@ -70,15 +70,17 @@ holds 23-30, many at n 0.75-0.97 n0 and p = 0), rising at ~2 m/s: the water reac
 and climbs it as a sheet instead of piling up.
 The gradient model moves P1 and the momentum balance (``--dam-break-wall`` prints both; balance = the impulse of
 the pressure on the right wall's face, first column of wall particles, over t sqrt(g/H) in [2, 6], against the
-fluid's momentum change plus the left face's impulse): H/20 corrected (default) 0.333 / 0.790, standard 0.382 /
-0.852, antisymmetric 0.431 / 0.906; H/40 0.325 / 0.892, 0.361 / 0.903, 0.406 / 0.971; antisymmetric on the fluid
+fluid's momentum change plus the left face's impulse; the faces read by mps.probes.WallForce over the domain's
+height, so the lid's row is not counted -- with it, as first measured, 0.790 / 0.852 / 0.906 and 0.903 for standard
+at H/40): H/20 corrected (default) 0.333 / 0.793, standard 0.382 / 0.854, antisymmetric 0.431 / 0.907; H/40 0.325 /
+0.892, 0.361 / 0.904, 0.406 / 0.971; antisymmetric on the fluid
 particles with a wall neighbour and corrected elsewhere (a /tmp script) H/20 0.397.  So the default's wall pressure
 carries 10-20 % less than the momentum it takes out of the flow (the corrected gradient is not momentum-conserving),
 and even the momentum-conserving form leaves P1 ~25 % below the experiment.
 Also measured (H/20, defaults otherwise): surface_beta 0.9 / 0.8 0.367 / 0.381; the weak-compressibility term
-(``pressure.weak_compressibility``, c = 20 / 50 m/s) 0.324 / 0.361 (balance 0.778 / 0.803); P1 read from the wall's
-face column alone (a /tmp script) 0.350 / 0.315 / 0.372 over a sensor half-height of d0 / 1.5 d0 / r_e (0.478 /
-0.432 / 0.458 antisymmetric): none closes the gap.
+(``pressure.weak_compressibility``, c = 20 / 50 m/s) 0.324 / 0.361 (balance 0.778 / 0.803, lid row counted); P1
+read from the wall's face column alone (a /tmp script) 0.350 / 0.315 / 0.372 over a sensor half-height of d0 /
+1.5 d0 / r_e (0.478 / 0.432 / 0.458 antisymmetric): none closes the gap.
 """
 
 from __future__ import annotations
