@@ -31,6 +31,22 @@ Sources and how each coefficient was checked
   H = incident significant height at the toe, tan(theta) the seabed slope.  Coefficients as in
   DESIGN.md; checked against an independent implementation found with the search tool (a Perl
   ``qover`` routine citing the same paper, identical A0, B0, a_i, b_i).
+* Goda (1974; 2000, *Random Seas and Design of Maritime Structures*, §4.2) wave pressure on a plain vertical
+  wall standing on the seabed (no rubble mound: d = h' = h, so Takahashi's impulsive coefficient, ~1e-3 for
+  B_M = 0 and d = h, adds nothing and is left out), waves normal to the wall (beta = 0, lambda_i = 1):
+    eta* = 1.5 H_D                                   (height above SWL where the wave pressure vanishes)
+    p1 = (alpha1 + alpha2) rho g H_D                 (at SWL)
+    p2 = p1 / cosh(2 pi h / L)                       (at the bed; = p3 for a wall on the bed)
+    alpha1 = 0.6 + 0.5 [(4 pi h / L) / sinh(4 pi h / L)]^2
+    alpha2 = min{(h_b - h) / (3 h_b) (H_D / h)^2, 2 h / H_D}
+  linear between the bed and SWL and between SWL and eta*; a crest hc below eta* cuts the profile at
+  p4 = p1 (1 - hc / eta*).  L: linear wavelength at h for the design period; h_b: the depth 5 H1/3 seaward
+  of the wall.  The design height H_D is the highest wave, 1.8 H1/3 (irregular) or H (regular), capped by
+  Goda's (1970) breaker height H_b = 0.17 L0 {1 - exp[-1.5 pi h_b / L0 (1 + 15 tan(theta)^(4/3))]} at h_b.
+  Coefficients checked against two independent implementations found with the search tool
+  (github.com/Sander-w/breakwater ``breakwater/core/goda.py``: alpha1, alpha2, alpha3, eta*, p1, p4, h_b;
+  the CHESS-Library wiki: the controlling wave capped by Goda's breaker equation 5 Hm0 seaward).  These are
+  the *wave* pressures, over and above the still-water hydrostatic pressure below SWL.
 * Spectral wave parameters: Hm0 = 4 sqrt(m0), T_m-1,0 = m_-1/m0 (EurOtop 2018 §1.4), Tp = 1/f_peak,
   m_n = integral f^n S(f) df of the one-sided periodogram.
 * Reflection analysis: Goda & Suzuki (1976) two-gauge method, Mansard & Funke (1980) three-gauge
@@ -57,6 +73,9 @@ __all__ = [
     "OvertoppingPrediction",
     "eurotop2018_vertical",
     "goda2009_vertical",
+    "goda_breaker_height",
+    "GodaWallPressure",
+    "goda_wall_pressure",
     "ReflectionResult",
     "reflection_analysis",
 ]
@@ -247,6 +266,81 @@ def goda2009_vertical(H_m: float, h_m: float, hc_m: float, seabed_slope: float,
     ok = 0.0 <= hH <= 6.0 and hc_m >= 0
     return OvertoppingPrediction(qd * np.sqrt(g * H_m ** 3), "vertical wall (cot alpha = 0)",
                                  "Goda 2009 unified formula", qd, ok, f"A = {A:.4g}, B = {B:.4g}, h/H = {hH:.3g}")
+
+
+# ---------------------------------------------------------------- wave pressure on a vertical wall
+def goda_breaker_height(h_m: float, T_s: float, seabed_slope: float, A: float = 0.17, g: float = G) -> float:
+    """Goda's (1970) breaker height H_b = A L0 {1 - exp[-1.5 pi h/L0 (1 + 15 tan(theta)^(4/3))]} [m],
+    L0 = g T^2 / (2 pi); A = 0.17 (regular waves, Goda 2000 §2.4.2).  Shallow flat bed: H_b -> 0.80 h."""
+    if h_m <= 0 or T_s <= 0 or seabed_slope < 0:
+        raise ValueError("h and T must be > 0, seabed_slope >= 0")
+    L0 = g * T_s ** 2 / (2 * np.pi)
+    return float(A * L0 * (1.0 - np.exp(-1.5 * np.pi * h_m / L0 * (1.0 + 15.0 * seabed_slope ** (4.0 / 3.0)))))
+
+
+@dataclass(frozen=True)
+class GodaWallPressure:
+    """Goda's (2000) design wave-pressure profile on a plain vertical wall (see the module docstring).
+    Elevations ``zeta`` are measured from SWL (up positive); pressures in Pa, forces in N/m."""
+
+    H_design_m: float
+    design_basis: str  # how H_design was chosen
+    T_s: float
+    h_m: float  # depth at the wall
+    hb_m: float  # depth 5 H1/3 seaward
+    L_m: float  # linear wavelength at h
+    breaker_height_m: float  # Goda's H_b at h_b
+    alpha1: float
+    alpha2: float
+    eta_star_m: float
+    p1_Pa: float  # at SWL
+    p2_Pa: float  # at the bed
+
+    def pressure(self, zeta):
+        """Wave pressure [Pa] at elevations ``zeta`` above SWL: linear from p2 at the bed to p1 at SWL and
+        to 0 at eta*; 0 below the bed and above eta*."""
+        z = np.asarray(zeta, float)
+        return np.interp(z, [-self.h_m, 0.0, self.eta_star_m], [self.p2_Pa, self.p1_Pa, 0.0], left=0.0, right=0.0)
+
+    def force(self, zeta_low: float, zeta_high: float) -> float:
+        """Horizontal force [N/m] of the profile over ``zeta_low`` ... ``zeta_high`` (e.g. the bed to the crest):
+        exact, the profile being linear between its break points."""
+        pts = np.array([-self.h_m, 0.0, self.eta_star_m], float)
+        lo, hi = max(zeta_low, -self.h_m), min(zeta_high, self.eta_star_m)
+        if hi <= lo:
+            return 0.0
+        z = np.unique(np.concatenate([[lo, hi], pts[(pts > lo) & (pts < hi)]]))
+        p = self.pressure(z)
+        return float(np.sum(0.5 * (p[1:] + p[:-1]) * np.diff(z)))
+
+
+def goda_wall_pressure(H13_m: float, T_s: float, h_m: float, seabed_slope: float, rho_kg_m3: float = 1025.0,
+                       regular: bool = False, g: float = G) -> GodaWallPressure:
+    """Goda's (2000) wave pressure on a plain vertical wall in depth ``h_m`` on a seabed of slope
+    ``seabed_slope`` (tan theta), waves normal to it, for the incident significant height ``H13_m`` (for
+    regular waves: their height) and period ``T_s`` (Goda: T_1/3; the report hands it T_m-1,0, which for a
+    JONSWAP spectrum with gamma 3.3 is within a few % of T_1/3 ~ 0.9 Tp).  Design height: 1.8 H1/3 (H for
+    regular waves), capped by Goda's breaker height at h_b = h + 5 H1/3 tan(theta)."""
+    if H13_m <= 0 or T_s <= 0 or h_m <= 0:
+        raise ValueError("H1/3, T and h must be > 0")
+    if seabed_slope < 0:
+        raise ValueError("seabed_slope (tan theta) must be >= 0")
+    hb = h_m + 5.0 * H13_m * seabed_slope
+    Hb = goda_breaker_height(hb, T_s, seabed_slope, g=g)
+    H_wave = H13_m if regular else 1.8 * H13_m
+    if H_wave <= Hb:
+        HD, basis = H_wave, ("H (regular waves)" if regular else "1.8 H1/3")
+    else:
+        HD, basis = Hb, (f"breaker-limited: Goda's H_b = {Hb:.4g} m at h_b = {hb:.4g} m, below "
+                         f"{'H' if regular else '1.8 H1/3'} = {H_wave:.4g} m")
+    k = float(wavenumber(2 * np.pi / T_s, h_m, g))
+    L = 2 * np.pi / k
+    x = 2 * k * h_m  # 4 pi h / L
+    a1 = 0.6 + 0.5 * (x / np.sinh(x)) ** 2
+    a2 = min((hb - h_m) / (3.0 * hb) * (HD / h_m) ** 2, 2.0 * h_m / HD)
+    p1 = (a1 + a2) * rho_kg_m3 * g * HD
+    return GodaWallPressure(HD, basis, T_s, h_m, hb, L, Hb, float(a1), float(a2), 1.5 * HD, float(p1),
+                            float(p1 / np.cosh(k * h_m)))
 
 
 # ---------------------------------------------------------------- reflection

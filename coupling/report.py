@@ -20,7 +20,10 @@ depth, seabed slope, freeboard Rc, the simulated mean rate q with its 95 % inter
 waves) and number of overtopping waves, the EurOtop (2018) prediction with the branch used, the
 Goda (2009) prediction, and the ratios q_sim / q_formula.  When probes.nc has wall_force probes (units
 ``N m-1``), ``forces.csv`` and a table in summary.md give each one's mean, largest value and mean per-wave peak
-over the same window (:func:`wall_force_stats`).
+over the same window (:func:`wall_force_stats`), the still-water force on the probe's span, and beside the
+measured wave part (force minus still-water force) Goda's (2000) design wave force on that span
+(:func:`wall_force_design`, coupling.formulas.goda_wall_pressure) at the height and period handed to the
+overtopping formulas.
 
 Simulated q: the cumulative volume V(t) over the analysis window [t_skip, t_end] (t_skip default:
 the larger of the nest ramp and 20 % of the record), q = (V(t_end) - V(t_skip)) / (t_end - t_skip).
@@ -71,7 +74,7 @@ from typing import Any
 import numpy as np
 import xarray as xr
 
-from coupling.formulas import G, eurotop2018_vertical, goda2009_vertical, spectral_parameters
+from coupling.formulas import G, eurotop2018_vertical, goda2009_vertical, goda_wall_pressure, spectral_parameters
 
 __all__ = ["make_report", "make_sweep_report", "analyse_run", "pool", "overtopping_rate", "OvertoppingRate",
            "regular_wave_height", "register_cli"]
@@ -281,10 +284,62 @@ def wall_force_stats(time, force, t_from: float, wave_period: float) -> dict:
             "samples": int(f.size)}
 
 
-def pool_wall_forces(analyses: list) -> list[dict]:
+def _swl(scene: dict) -> float | None:
+    v = ((scene.get("near_field") or {}).get("wavemaker") or {}).get("still_water_level_m")
+    return None if v is None else float(v)
+
+
+def _rho_g_d0(scene: dict) -> tuple[float, float, float]:
+    near = scene.get("near_field") or {}
+    fl = near.get("fluid") or {}
+    return (float(fl.get("density_kg_m3", 1000.0)), float(fl.get("gravity_m_s2", G)),
+            float(near.get("particle_spacing_m", 0.0) or 0.0))
+
+
+def _is_regular(basis: str) -> bool:
+    return basis in ("regular", "given (regular)")
+
+
+def _mean_slope(analyses: list) -> float | None:
+    slopes = [a.slope for a in analyses if a.slope is not None]
+    return float(np.mean(slopes)) if len(slopes) == len(analyses) else None
+
+
+def wall_force_design(attrs: dict, swl: float | None, rho: float, g: float, d0: float, H: float | None,
+                      T: float | None, h: float | None, slope: float | None, regular: bool) -> dict:
+    """What a wall_force probe's statistics are compared with, on the probe's span z_min ... z_max (from its
+    attributes):
+
+    * ``static_theory``: the still-water force rho g / 2 [(swl - z_min)+^2 - (swl - z_max)+^2];
+    * ``static``: the still-water force as the probe reads it, the same with the surface d0/2 lower (the surface
+      particles' p = 0 sits half a spacing below the free surface: the hydrostatic tank reads 0.977 of rho g
+      h^2 / 2 at h/d0 = 50 against 0.980 from this offset; the harbour's wall, h/d0 = 14, reads 78.4 kN/m over
+      t = 1 ... 9 s before the waves come, 0.974 of the 80.5 of this model and 0.906 of the theory's 86.5).  The table's wave
+      part is the force minus this, which takes the offset's constant bias out;
+    * ``goda_force``: Goda's (2000) design wave force on the span (``goda``: the coupling.formulas.GodaWallPressure
+      at H as H1/3, or as the regular height, T, the toe depth h and the seabed slope).
+
+    Entries are None where an input is missing."""
+    out = dict(static=None, static_theory=None, goda=None, goda_force=None)
+    z0, z1 = attrs.get("z_min_m"), attrs.get("z_max_m")
+    if swl is None or z0 is None or z1 is None:
+        return out
+
+    def still(level):
+        return 0.5 * rho * g * (max(level - float(z0), 0.0) ** 2 - max(level - float(z1), 0.0) ** 2)
+
+    out["static_theory"], out["static"] = still(swl), still(swl - 0.5 * d0)
+    if H and T and h and slope is not None and H > 0 and T > 0 and h > 0 and slope >= 0:
+        gp = goda_wall_pressure(H, T, h, slope, rho, regular=regular, g=g)
+        out["goda"], out["goda_force"] = gp, gp.force(float(z0) - swl, float(z1) - swl)
+    return out
+
+
+def pool_wall_forces(analyses: list, H: float | None = None, T: float | None = None) -> list[dict]:
     """The wall_force probes present in every member, pooled as one long record: the sample-weighted mean of the
     members' means over their q windows, the largest value (and which member), and the mean of all members'
-    per-wave peaks (each member's :func:`wall_force_stats`, from :func:`analyse_run`)."""
+    per-wave peaks (each member's :func:`wall_force_stats`, from :func:`analyse_run`); with the pooled height
+    and period ``H``, ``T`` (see :func:`pool`) Goda's design force as in :func:`wall_force_design`."""
     out = []
     for name in analyses[0].forces:
         if not all(name in a.forces for a in analyses):
@@ -293,9 +348,12 @@ def pool_wall_forces(analyses: list) -> list[dict]:
         n = np.array([x["samples"] for x in st], float)
         peaks = np.concatenate([x["peaks"] for x in st])
         k = int(np.argmax([x["max"] for x in st]))
+        a0 = analyses[0]
+        design = wall_force_design(a0.probes[name].attrs, _swl(a0.scene), *_rho_g_d0(a0.scene), H, T, a0.h_toe,
+                                   _mean_slope(analyses), _is_regular(a0.basis))
         out.append(dict(probe=name, mean=float(np.dot(n, [x["mean"] for x in st]) / n.sum()), max=st[k]["max"],
                         max_member=analyses[k].out_dir.name, t_max=st[k]["t_max"], waves=int(peaks.size),
-                        mean_wave_peak=float(peaks.mean()) if peaks.size else float("nan")))
+                        mean_wave_peak=float(peaks.mean()) if peaks.size else float("nan"), **design))
     return out
 
 
@@ -389,7 +447,7 @@ def analyse_run(out_dir: str | Path, *, toe: str | None = None, freeboard_m: flo
     slope = seabed_slope
     if slope is None and toe_x is not None and T_used:
         slope = _slope(scene, toe_x, G * T_used ** 2 / (2 * math.pi))
-    swl = (near.get("wavemaker") or {}).get("still_water_level_m")
+    swl = _swl(scene)
     t_skip = skip_s if skip_s is not None else max(float(nest.get("ramp_s", 0.0) or 0.0), 0.2 * t_end)
 
     # ---- per counter
@@ -408,7 +466,9 @@ def analyse_run(out_dir: str | Path, *, toe: str | None = None, freeboard_m: flo
             if slope is not None and 0 <= slope < 0.37:
                 gd = goda2009_vertical(H_used, h_toe, Rc, slope)
         rows.append(dict(counter=c, rate=rate, Rc=Rc, eurotop=eo, goda=gd))
-    forces = {v: wall_force_stats(t_nf, probes[v].values, t_skip, wave_T)
+    forces = {v: {**wall_force_stats(t_nf, probes[v].values, t_skip, wave_T),
+                  **wall_force_design(probes[v].attrs, swl, *_rho_g_d0(scene), H_used, T_used, h_toe, slope,
+                                      _is_regular(basis))}
               for v in probes.data_vars if probes[v].attrs.get("units") == FORCE_UNITS}
     return RunAnalysis(out_dir, scene, probes, far_probes, gauges, t_nf, t_end, t0, toe_name, Hm0, Tm10, basis,
                        H_used, T_used, h_how, t_how, h_toe, slope, t_skip, wave_T, rows, forces)
@@ -428,6 +488,59 @@ def make_report(out_dir: str | Path, *, toe: str | None = None, freeboard_m: flo
     return write_run_report(analyse_run(out_dir, toe=toe, freeboard_m=freeboard_m, toe_depth_m=toe_depth_m,
                                         seabed_slope=seabed_slope, hm0_m=hm0_m, tm10_s=tm10_s, skip_s=skip_s,
                                         wave_height_m=wave_height_m, period_s=period_s, regular=regular))
+
+
+FORCE_DESIGN_COLUMNS = ["still_water_theory_N_m", "still_water_N_m", "max_minus_still_N_m", "mean_wave_peak_minus_still_N_m",
+                        "goda2000_N_m", "goda_H_design_m", "ratio_max_wave_goda", "ratio_mean_peak_wave_goda"]
+
+
+def _force_cells(st: dict) -> list:
+    """mean, max, t_max, mean per-wave peak, then FORCE_DESIGN_COLUMNS, of one probe's statistics."""
+    s0, gf, gp = st.get("static"), st.get("goda_force"), st.get("goda")
+    dmax = None if s0 is None else st["max"] - s0
+    dpk = None if s0 is None else st["mean_wave_peak"] - s0
+    ok = gf is not None and gf > 0
+    return [st["mean"], st["max"], st["t_max"], st["mean_wave_peak"], st.get("static_theory"), s0, dmax, dpk, gf,
+            None if gp is None else gp.H_design_m, dmax / gf if ok and dmax is not None else None,
+            dpk / gf if ok and dpk is not None else None]
+
+
+def _kn(v):
+    return _fmt(None if v is None else v / 1e3, ".4g")
+
+
+def _force_table(items, member: bool) -> list[str]:
+    """The markdown table of wall-force statistics (``items``: (probe, statistics) pairs)."""
+    head = "| probe | mean [kN/m] | max [kN/m] | " + ("in member, at t [s]" if member else "at t [s]") + (
+        " | mean of the per-wave peaks [kN/m] | waves | still water: theory, as the probe reads it [kN/m] | "
+        "max − still water | per-wave peaks − still water | Goda 2000 wave force [kN/m] | (max − still)/Goda | "
+        "(peaks − still)/Goda |")
+    out = [head, "|" + "---|" * 12]
+    for name, st in items:
+        where = f"{st['max_member']}, {_fmt(st['t_max'], '.4g')}" if member else _fmt(st["t_max"], ".4g")
+        mean, fmax, _, peak, sth, s0, dmax, dpk, gf, _, r1, r2 = _force_cells(st)
+        out.append(f"| {name} | {_kn(mean)} | {_kn(fmax)} | {where} | {_kn(peak)} | {st['waves']} | "
+                   f"{_kn(sth)}, {_kn(s0)} | "
+                   f"{_kn(dmax)} | {_kn(dpk)} | {_kn(gf)} | {_fmt(r1, '.3g')} | {_fmt(r2, '.3g')} |")
+    return out
+
+
+def _goda_lines(stats) -> list[str]:
+    """How Goda's design force of the force table was obtained (the first probe that has one)."""
+    for st in stats:
+        gp = st.get("goda")
+        if gp is not None:
+            return ["", f"Goda (2000) wave pressure on a plain vertical wall (coupling.formulas.goda_wall_pressure): "
+                    f"design height H_D = {_fmt(gp.H_design_m)} m ({gp.design_basis}), T = {_fmt(gp.T_s)} s, "
+                    f"h = {_fmt(gp.h_m)} m, h_b = {_fmt(gp.hb_m)} m, L = {_fmt(gp.L_m)} m, α1 = {_fmt(gp.alpha1)}, "
+                    f"α2 = {_fmt(gp.alpha2)}, η* = {_fmt(gp.eta_star_m)} m, p1 = {_kn(gp.p1_Pa)} kPa at SWL, "
+                    f"p2 = {_kn(gp.p2_Pa)} kPa at the bed; its force is integrated over each probe's span. The wave "
+                    "part of the measured force is taken over the still-water force as the probe reads it (with the "
+                    "surface d0/2 lower: coupling.report.wall_force_design). Goda's H_D "
+                    "stands for the highest of ~250 waves: a record of fewer waves under-samples the largest "
+                    "measured force. Goda's formula is quasi-static; impulsive breaking loads (EurOtop's impulsive "
+                    "branch) can exceed it."]
+    return []
 
 
 def write_run_report(A: RunAnalysis) -> list[Path]:
@@ -494,6 +607,21 @@ def write_run_report(A: RunAnalysis) -> list[Path]:
                 axp.set_aspect("equal")
         _save_figure(fig, rdir / "snapshots.png", written)
 
+    if A.forces:
+        fig, axs = plt.subplots(len(A.forces), 1, figsize=(10, 3 * len(A.forces)), squeeze=False, sharex=True)
+        for axf, (name, st) in zip(axs[:, 0], A.forces.items()):
+            axf.plot(t_nf, probes[name].values / 1e3, lw=0.7, label=name)
+            if st.get("static") is not None:
+                axf.axhline(st["static"] / 1e3, color="0.4", lw=0.8, ls="--", label="still water")
+                if st.get("goda_force") is not None:
+                    axf.axhline((st["static"] + st["goda_force"]) / 1e3, color="tab:red", lw=0.9,
+                                label="still water + Goda 2000")
+            axf.axvline(t_skip, color="0.6", lw=0.8, ls=":")
+            axf.set_ylabel("force [kN/m]")
+            axf.legend(fontsize=7, ncol=3)
+        axs[-1, 0].set_xlabel("near-field time t [s]")
+        _save_figure(fig, rdir / "forces.png", written)
+
     # ---- table
     hdr = ["counter", "Hm0_toe_m", "Tm10_toe_s", "wave_basis", "H_formula_m", "T_formula_s",
            "toe_depth_m", "seabed_slope", "freeboard_Rc_m",
@@ -535,17 +663,13 @@ def write_run_report(A: RunAnalysis) -> list[Path]:
     if notes:
         lines += ["", *notes]
     if A.forces:
-        ftable = [[name, st["mean"], st["max"], st["t_max"], st["mean_wave_peak"], st["waves"]]
-                  for name, st in A.forces.items()]
-        _write_csv(rdir / "forces.csv", ["probe", "mean_N_m", "max_N_m", "t_max_s", "mean_wave_peak_N_m", "waves"],
-                   ftable, written)
+        ftable = [[name, *_force_cells(st), st["waves"]] for name, st in A.forces.items()]
+        _write_csv(rdir / "forces.csv", ["probe", "mean_N_m", "max_N_m", "t_max_s", "mean_wave_peak_N_m",
+                                         *FORCE_DESIGN_COLUMNS, "waves"], ftable, written)
         lines += ["", f"Wall forces per unit width over t = {_fmt(t_skip)} … {_fmt(t_end)} s (wall_force probes; the "
                   "default corrected gradient under-reads impact loads by 10-20 %, README \"Known limits\"):", "",
-                  "| probe | mean [kN/m] | max [kN/m] | at t [s] | mean of the per-wave peaks [kN/m] | waves |",
-                  "|---|---|---|---|---|---|"]
-        for name, mean, fmax, tmax, peak, nw in ftable:
-            lines.append(f"| {name} | {_fmt(mean / 1e3, '.4g')} | {_fmt(fmax / 1e3, '.4g')} | {_fmt(tmax, '.4g')} | "
-                         f"{_fmt(peak / 1e3, '.4g')} | {nw} |")
+                  *_force_table(A.forces.items(), member=False)]
+    lines += _goda_lines(A.forces.values())
     lines += ["", "Files: " + ", ".join(q.name for q in written if q.suffix == ".png")]
     p = rdir / "summary.md"
     p.write_text("\n".join(lines) + "\n")
@@ -609,8 +733,7 @@ def pool(analyses: list[RunAnalysis], n_boot: int = 2000, seed: int = 0) -> list
     H_used, T_used = pooled_HT([a.H_used for a in analyses], [a.T_used for a in analyses])
     Hm0, Tm10 = pooled_HT([a.Hm0 for a in analyses], [a.Tm10 for a in analyses])
     h_toe = first.h_toe
-    slopes = [a.slope for a in analyses if a.slope is not None]
-    slope = float(np.mean(slopes)) if len(slopes) == len(analyses) else None
+    slope = _mean_slope(analyses)
     rng = np.random.default_rng(seed)
     out = []
     for k, name in enumerate(names):
@@ -727,19 +850,15 @@ def make_sweep_report(sweep_dir: str | Path, **kw) -> list[Path]:
                      f"{_fmt(pr['q_high'], '.3e')} | {pr['n_overtopping']} / {pr['n_waves']} | {_fmt(row[14], '.3e')} "
                      f"| {row[15]} | {_fmt(row[16], '.3e')} | {_fmt(row[17], '.3g')} | {_fmt(row[18], '.3g')} | "
                      f"{_fmt(pr['member_eurotop_mean'], '.3e')} |")
-    forces = pool_wall_forces(analyses)
+    forces = pool_wall_forces(analyses, pr0["H_used"], pr0["T_used"])
     if forces:
         _write_csv(rdir / "forces.csv", ["probe", "mean_N_m", "max_N_m", "max_member", "t_max_s", "mean_wave_peak_N_m",
-                                        "waves"],
-                   [[f["probe"], f["mean"], f["max"], f["max_member"], f["t_max"], f["mean_wave_peak"], f["waves"]]
+                                        *FORCE_DESIGN_COLUMNS, "waves"],
+                   [[f["probe"], *_force_cells(f)[:2], f["max_member"], *_force_cells(f)[2:], f["waves"]]
                     for f in forces], written)
-        lines += ["", "Wall forces per unit width, members pooled (wall_force probes over each member's q window):", "",
-                  "| probe | mean [kN/m] | max [kN/m] | in member, at t [s] | mean of the per-wave peaks [kN/m] | waves |",
-                  "|---|---|---|---|---|---|"]
-        for f in forces:
-            lines.append(f"| {f['probe']} | {_fmt(f['mean'] / 1e3, '.4g')} | {_fmt(f['max'] / 1e3, '.4g')} | "
-                         f"{f['max_member']}, {_fmt(f['t_max'], '.4g')} | {_fmt(f['mean_wave_peak'] / 1e3, '.4g')} | "
-                         f"{f['waves']} |")
+        lines += ["", "Wall forces per unit width, members pooled (wall_force probes over each member's q window; "
+                  "Goda at the pooled H and T):", "", *_force_table([(f["probe"], f) for f in forces], member=True)]
+        lines += _goda_lines(forces)
     lines += ["", "Per member: summary.csv and mNNN/report/summary.md."]
     if skipped:
         lines += ["", "Not pooled (did not end ok): " + "; ".join(skipped)]

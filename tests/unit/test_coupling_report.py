@@ -277,3 +277,43 @@ def test_report_lists_wall_forces(tmp_path):
     assert float(rows[0]["mean_wave_peak_N_m"]) <= 2800.0 + 1e-9
     md = (tmp_path / "report" / "summary.md").read_text()
     assert "| F_wall | " in md and "Wall forces per unit width" in md
+
+
+def test_report_wall_force_against_goda(tmp_path):
+    """A probe with its span (z_min_m, z_max_m): still-water force on the span, the measured wave part and Goda's
+    (2000) design force at the formulas' H and T, integrated over the same span."""
+    from coupling.formulas import goda_wall_pressure
+    from coupling.report import analyse_run
+
+    t, V, tf, eta_f = _write_run(tmp_path, np.full(37, 1e-4))
+    with xr.open_dataset(tmp_path / "probes.nc") as ds:
+        ds = ds.load()
+    z0, z1 = 0.0, CREST  # bed (SWL - 0.15 m) to crest
+    rho, g = 1000.0, 9.81  # the scene has no near_field.fluid: the schema's defaults
+    still = 0.5 * rho * g * (SWL - z0) ** 2  # no particle_spacing_m in the scene: read = theory
+    F = still + 60.0 * np.maximum(np.cos(2 * np.pi * t / TW), 0.0)
+    ds["F_wall"] = ("time", F, dict(units="N m-1", long_name="horizontal force per unit width", z_min_m=z0,
+                                    z_max_m=z1, x_m=3.9, water_side="left"))
+    ds.to_netcdf(tmp_path / "probes.nc", mode="w")
+    A = analyse_run(tmp_path)
+    st = A.forces["F_wall"]
+    assert st["static"] == pytest.approx(still, rel=1e-12) and st["static_theory"] == pytest.approx(still, rel=1e-12)
+    # with a spacing the probe's reading has the surface d0/2 lower
+    from coupling.report import wall_force_design
+    d = wall_force_design(dict(z_min_m=z0, z_max_m=z1), SWL, rho, g, 0.01, None, None, None, None, False)
+    assert d["static"] == pytest.approx(0.5 * rho * g * (SWL - 0.005 - z0) ** 2, rel=1e-12)
+    assert d["static_theory"] == pytest.approx(still, rel=1e-12) and d["goda_force"] is None
+    gp = goda_wall_pressure(A.H_used, A.T_used, A.h_toe, A.slope, rho)
+    assert st["goda"] == gp
+    assert st["goda_force"] == pytest.approx(gp.force(z0 - SWL, z1 - SWL), rel=1e-12)
+    files = make_report(tmp_path)
+    assert "forces.png" in {p.name for p in files}
+    with open(tmp_path / "report" / "forces.csv") as f:
+        (row,) = list(csv.DictReader(f))
+    assert float(row["still_water_N_m"]) == pytest.approx(still, rel=1e-9)
+    assert float(row["max_minus_still_N_m"]) == pytest.approx(F[t >= 12.0].max() - still, rel=1e-9)
+    assert float(row["goda2000_N_m"]) == pytest.approx(st["goda_force"], rel=1e-9)
+    assert float(row["ratio_max_wave_goda"]) == pytest.approx((F[t >= 12.0].max() - still) / st["goda_force"],
+                                                              rel=1e-9)
+    md = (tmp_path / "report" / "summary.md").read_text()
+    assert "Goda (2000) wave pressure on a plain vertical wall" in md and gp.design_basis in md

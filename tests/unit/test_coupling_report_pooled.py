@@ -9,9 +9,9 @@ import pytest
 import xarray as xr
 
 from coupling.cli import main
-from coupling.formulas import eurotop2018_vertical
+from coupling.formulas import eurotop2018_vertical, goda_wall_pressure
 from coupling.report import analyse_run, make_sweep_report, pool, pool_wall_forces, wall_force_stats
-from test_coupling_report import _write_run
+from test_coupling_report import SWL, _write_run
 
 
 def _member(root, name, per_wave, toe_scale=1.0, crest=None):
@@ -139,7 +139,8 @@ def _add_force(d, scale):
     with xr.open_dataset(f) as ds:
         ds = ds.load()
     t = ds["time"].values
-    ds["F_wall"] = ("time", scale * (1000.0 + 400.0 * np.cos(2 * np.pi * t / 1.6)), dict(units="N m-1"))
+    ds["F_wall"] = ("time", scale * (1000.0 + 400.0 * np.cos(2 * np.pi * t / 1.6)),
+                    dict(units="N m-1", z_min_m=0.0, z_max_m=0.175))
     ds.to_netcdf(f, mode="w")
 
 
@@ -157,6 +158,12 @@ def test_wall_forces_pooled(tmp_path):
     assert f["max"] == pytest.approx(sb["max"]) and f["max_member"] == "m001"
     assert f["waves"] == sa["waves"] + sb["waves"]
     assert f["mean_wave_peak"] == pytest.approx(np.concatenate([sa["peaks"], sb["peaks"]]).mean(), rel=1e-12)
+    # Goda's design force: none without the pooled H and T, at them with them (both members: the same span)
+    assert f["goda_force"] is None and f["static"] == pytest.approx(A.forces["F_wall"]["static"], rel=1e-12)
+    (pr,) = pool([A, B])
+    (fg,) = pool_wall_forces([A, B], pr["H_used"], pr["T_used"])
+    gp = goda_wall_pressure(pr["H_used"], pr["T_used"], A.h_toe, pr["slope"], 1000.0)
+    assert fg["goda_force"] == pytest.approx(gp.force(0.0 - SWL, 0.175 - SWL), rel=1e-12)
     _sweep_table(tmp_path, ["ok", "ok"])
     files = make_sweep_report(tmp_path)
     assert tmp_path / "report" / "forces.csv" in files

@@ -7,8 +7,9 @@ import math
 import numpy as np
 import pytest
 
-from coupling.formulas import (G, biesel_piston, piston_flux_matching_ratio, eurotop2018_vertical, goda2009_vertical, reflection_analysis,
-                               spectral_parameters, wavelength, wavenumber)
+from coupling.formulas import (G, biesel_piston, piston_flux_matching_ratio, eurotop2018_vertical, goda2009_vertical,
+                               goda_breaker_height, goda_wall_pressure, reflection_analysis, spectral_parameters,
+                               wavelength, wavenumber)
 
 
 # ------------------------------------------------------------------ dispersion
@@ -154,6 +155,70 @@ def test_goda2009_limits():
     assert np.all(np.diff(qs) < 0)
     with pytest.raises(ValueError):
         goda2009_vertical(1.0, 2.0, 1.0, 0.5)
+
+
+# ------------------------------------------------------------------ Goda (2000) wave pressure on a vertical wall
+def test_goda_breaker_height_limits():
+    # flat bed, shallow water: H_b -> 0.17 * 1.5 pi h = 0.801 h
+    assert goda_breaker_height(0.05, 60.0, 0.0) / 0.05 == pytest.approx(0.17 * 1.5 * np.pi, rel=1e-3)
+    # deep water: H_b -> 0.17 L0
+    assert goda_breaker_height(500.0, 4.0, 0.0) == pytest.approx(0.17 * G * 16 / (2 * np.pi), rel=1e-9)
+    # a slope raises it: (1 + 15 tan^(4/3)) in the exponent
+    assert goda_breaker_height(2.0, 8.0, 1 / 20) > goda_breaker_height(2.0, 8.0, 0.0)
+    with pytest.raises(ValueError):
+        goda_breaker_height(0.0, 8.0, 0.0)
+
+
+def test_goda_wall_pressure_hand_value():
+    # harbour-like: H1/3 = 2.5 m, T = 8.93 s, h = 4.2 m, 1/40 foreshore, rho = 1000.  Independent arithmetic:
+    H13, T, h, t, rho = 2.5, 8.93, 4.2, 1 / 40, 1000.0
+    w = 2 * np.pi / T
+    lo, hi = 1e-6, 10.0  # bisection on omega^2 = g k tanh(k h)
+    for _ in range(200):
+        k = 0.5 * (lo + hi)
+        lo, hi = (k, hi) if G * k * np.tanh(k * h) < w * w else (lo, k)
+    hb = h + 5 * H13 * t  # 4.5125 m
+    L0 = G * T * T / (2 * np.pi)
+    Hb = 0.17 * L0 * (1 - np.exp(-1.5 * np.pi * hb / L0 * (1 + 15 * t ** (4 / 3))))
+    assert Hb < 1.8 * H13  # breaker-limited: H_D = H_b (~3.65 m)
+    a1 = 0.6 + 0.5 * (4 * np.pi * h / (2 * np.pi / k) / np.sinh(4 * np.pi * h / (2 * np.pi / k))) ** 2
+    a2 = min((hb - h) / (3 * hb) * (Hb / h) ** 2, 2 * h / Hb)
+    p1 = (a1 + a2) * rho * G * Hb
+    p2 = p1 / np.cosh(k * h)
+    gp = goda_wall_pressure(H13, T, h, t, rho)
+    assert gp.H_design_m == pytest.approx(Hb, rel=1e-12) and "breaker" in gp.design_basis
+    assert gp.hb_m == pytest.approx(hb) and gp.L_m == pytest.approx(2 * np.pi / k, rel=1e-9)
+    assert gp.alpha1 == pytest.approx(a1, rel=1e-9) and gp.alpha2 == pytest.approx(a2, rel=1e-9)
+    assert gp.p1_Pa == pytest.approx(p1, rel=1e-9) and gp.p2_Pa == pytest.approx(p2, rel=1e-9)
+    assert gp.eta_star_m == pytest.approx(1.5 * Hb)
+    # textbook closed form, crest hc = 1.5 m below eta*: P = (p1 + p2) h / 2 + (p1 + p4) hc / 2, p4 = p1 (1 - hc/eta*)
+    hc = 1.5
+    p4 = p1 * (1 - hc / (1.5 * Hb))
+    assert gp.force(-h, hc) == pytest.approx(0.5 * (p1 + p2) * h + 0.5 * (p1 + p4) * hc, rel=1e-12)
+    # a crest above eta*: the whole triangle above SWL
+    assert gp.force(-h, 20.0) == pytest.approx(0.5 * (p1 + p2) * h + 0.5 * p1 * 1.5 * Hb, rel=1e-12)
+    # a span below SWL only, and one above the profile
+    assert gp.force(-h / 2, 0.0) == pytest.approx(0.5 * (0.5 * (p1 + p2) + p1) * h / 2, rel=1e-12)
+    assert gp.force(10.0, 20.0) == 0.0
+    assert gp.pressure([-h - 1, -h, 0.0, 1.5 * Hb, 30.0]) == pytest.approx([0.0, p2, p1, 0.0, 0.0])
+
+
+def test_goda_wall_pressure_limits_and_bases():
+    # flat bed: h_b = h, alpha2 = 0; non-breaking deep-ish water: H_D = 1.8 H1/3
+    gp = goda_wall_pressure(1.0, 10.0, 20.0, 0.0)
+    assert gp.alpha2 == 0.0 and gp.hb_m == 20.0 and gp.H_design_m == pytest.approx(1.8) and gp.design_basis == "1.8 H1/3"
+    # alpha1: 1.1 in shallow water (4 pi h/L -> 0), 0.6 in deep water
+    assert goda_wall_pressure(0.01, 200.0, 1.0, 0.0).alpha1 == pytest.approx(1.1, abs=1e-4)
+    assert goda_wall_pressure(1.0, 4.0, 200.0, 0.0).alpha1 == pytest.approx(0.6, abs=1e-9)
+    # regular waves: the design wave is the wave (no 1.8)
+    gr = goda_wall_pressure(1.0, 10.0, 20.0, 0.0, regular=True)
+    assert gr.H_design_m == 1.0 and gr.design_basis == "H (regular waves)"
+    # alpha2 is capped at 2 h / H_D
+    gs = goda_wall_pressure(0.15, 1.6, 0.15, 1 / 30, regular=True)
+    assert gs.alpha2 <= 2 * gs.h_m / gs.H_design_m + 1e-15
+    for bad in [(0.0, 8.0, 4.0, 0.02), (1.0, 8.0, 0.0, 0.02), (1.0, 8.0, 4.0, -0.1)]:
+        with pytest.raises(ValueError):
+            goda_wall_pressure(*bad)
 
 
 # ------------------------------------------------------------------ reflection
