@@ -295,6 +295,7 @@ class GodaWallPressure:
     eta_star_m: float
     p1_Pa: float  # at SWL
     p2_Pa: float  # at the bed
+    regular: bool = False  # regular waves: the design wave is the wave (no 1.8 H1/3)
 
     def pressure(self, zeta):
         """Wave pressure [Pa] at elevations ``zeta`` above SWL: linear from p2 at the bed to p1 at SWL and
@@ -340,7 +341,7 @@ def goda_wall_pressure(H13_m: float, T_s: float, h_m: float, seabed_slope: float
     a2 = min((hb - h_m) / (3.0 * hb) * (HD / h_m) ** 2, 2.0 * h_m / HD)
     p1 = (a1 + a2) * rho_kg_m3 * g * HD
     return GodaWallPressure(HD, basis, T_s, h_m, hb, L, Hb, float(a1), float(a2), 1.5 * HD, float(p1),
-                            float(p1 / np.cosh(k * h_m)))
+                            float(p1 / np.cosh(k * h_m)), bool(regular))
 
 
 # ---------------------------------------------------------------- reflection

@@ -310,12 +310,15 @@ def wall_force_design(attrs: dict, swl: float | None, rho: float, g: float, d0: 
     """What a wall_force probe's statistics are compared with, on the probe's span z_min ... z_max (from its
     attributes):
 
-    * ``static_theory``: the still-water force rho g / 2 [(swl - z_min)+^2 - (swl - z_max)+^2];
-    * ``static``: the still-water force as the probe reads it, the same with the surface d0/2 lower (the surface
-      particles' p = 0 sits half a spacing below the free surface: the hydrostatic tank reads 0.977 of rho g
-      h^2 / 2 at h/d0 = 50 against 0.980 from this offset; the harbour's wall, h/d0 = 14, reads 78.4 kN/m over
-      t = 1 ... 9 s before the waves come, 0.974 of the 80.5 of this model and 0.906 of the theory's 86.5).  The table's wave
-      part is the force minus this, which takes the offset's constant bias out;
+    * ``static_theory``: the still-water force rho g / 2 [(swl - z_b)+^2 - (swl - z_max)+^2], z_b = z_min, or the
+      bed swl - h if that is higher;
+    * ``static``: the still-water force as the probe reads it: rho g d0 sum_k (swl - d0/2 - z_k)+ over the heights
+      z_k of the probe's particle column (its ``column_z_m`` attribute; without it the span formula above with the
+      surface d0/2 lower).  The surface particles' p = 0 sits half a spacing below the free surface (the hydrostatic
+      tank reads 0.977 of rho g h^2 / 2 at h/d0 = 50 against 0.980 from this offset).  Before the waves come
+      (t = 1 ... 9 s and 0.2 ... 2 s) the harbour's wall (h/d0 = 14) reads 78.4 kN/m, 0.975 of this model's 80.3
+      and 0.906 of the theory's 86.5; the seed case's (h/d0 = 7.5) 107 N/m, 0.974 of 109.9 (theory 110.4).  The
+      table's wave part is the force minus this, which takes the offset's constant bias out;
     * ``goda_force``: Goda's (2000) design wave force on the span (``goda``: the coupling.formulas.GodaWallPressure
       at H as H1/3, or as the regular height, T, the toe depth h and the seabed slope).
 
@@ -325,10 +328,16 @@ def wall_force_design(attrs: dict, swl: float | None, rho: float, g: float, d0: 
     if swl is None or z0 is None or z1 is None:
         return out
 
+    bed = float(z0) if not h else max(float(z0), swl - h)  # no water below the bed
+
     def still(level):
-        return 0.5 * rho * g * (max(level - float(z0), 0.0) ** 2 - max(level - float(z1), 0.0) ** 2)
+        return 0.5 * rho * g * (max(level - bed, 0.0) ** 2 - max(level - float(z1), 0.0) ** 2)
 
     out["static_theory"], out["static"] = still(swl), still(swl - 0.5 * d0)
+    col = attrs.get("column_z_m")
+    if col is not None and np.size(col) and attrs.get("particle_spacing_m"):
+        d = float(attrs["particle_spacing_m"])  # the probe's own sum: d0 sum_k p_k at its particles' heights
+        out["static"] = rho * g * d * float(np.sum(np.maximum(swl - 0.5 * d - np.atleast_1d(col).astype(float), 0.0)))
     if H and T and h and slope is not None and H > 0 and T > 0 and h > 0 and slope >= 0:
         gp = goda_wall_pressure(H, T, h, slope, rho, regular=regular, g=g)
         out["goda"], out["goda_force"] = gp, gp.force(float(z0) - swl, float(z1) - swl)
@@ -536,10 +545,12 @@ def _goda_lines(stats) -> list[str]:
                     f"α2 = {_fmt(gp.alpha2)}, η* = {_fmt(gp.eta_star_m)} m, p1 = {_kn(gp.p1_Pa)} kPa at SWL, "
                     f"p2 = {_kn(gp.p2_Pa)} kPa at the bed; its force is integrated over each probe's span. The wave "
                     "part of the measured force is taken over the still-water force as the probe reads it (with the "
-                    "surface d0/2 lower: coupling.report.wall_force_design). Goda's H_D "
-                    "stands for the highest of ~250 waves: a record of fewer waves under-samples the largest "
-                    "measured force. Goda's formula is quasi-static; impulsive breaking loads (EurOtop's impulsive "
-                    "branch) can exceed it."]
+                    "surface d0/2 lower: coupling.report.wall_force_design)."
+                    + ("" if gp.regular else
+                       " Goda's H_D stands for the highest of ~250 waves: a record of fewer waves under-samples "
+                       "the largest measured force.")
+                    + " Goda's formula is quasi-static; impulsive breaking loads (EurOtop's impulsive branch) can "
+                    "exceed it."]
     return []
 
 

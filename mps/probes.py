@@ -130,7 +130,8 @@ class WallForce:
                              "wavemaker or an inflow block); wall_force measures fixed walls only")
         self.comment = (f"d0 x sum of the pressures of the wall particles at x = {self.x_col:g} m, "
                         f"{self.z0:g} <= z <= {self.z1:g} m (the first column behind the face x = {opt.x_m:g} m)")
-        self.attrs = {"x_m": opt.x_m, "z_min_m": self.z0, "z_max_m": self.z1, "water_side": opt.water_side}
+        self.attrs = {"x_m": opt.x_m, "z_min_m": self.z0, "z_max_m": self.z1, "water_side": opt.water_side,
+                      "particle_spacing_m": d0, "column_z_m": np.sort(P.z[self._column(P)]).astype(float)}
 
     def _column(self, P) -> np.ndarray:
         return (P.kind == WALL) & (np.abs(P.x - self.x_col) < 0.25 * self.d0) & (P.z >= self.z0) & (P.z <= self.z1)

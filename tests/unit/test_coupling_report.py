@@ -303,6 +303,12 @@ def test_report_wall_force_against_goda(tmp_path):
     d = wall_force_design(dict(z_min_m=z0, z_max_m=z1), SWL, rho, g, 0.01, None, None, None, None, False)
     assert d["static"] == pytest.approx(0.5 * rho * g * (SWL - 0.005 - z0) ** 2, rel=1e-12)
     assert d["static_theory"] == pytest.approx(still, rel=1e-12) and d["goda_force"] is None
+    # the bed (swl - h) bounds the span from below; the probe's own column, when it has one, gives the reading
+    d = wall_force_design(dict(z_min_m=z0 - 0.05, z_max_m=z1, particle_spacing_m=0.02,
+                               column_z_m=np.array([0.01, 0.03, 0.05, 0.07, 0.09, 0.11, 0.13, 0.15, 0.17])),
+                          SWL, rho, g, 0.02, None, None, SWL - z0, None, False)
+    assert d["static_theory"] == pytest.approx(still, rel=1e-12)
+    assert d["static"] == pytest.approx(rho * g * 0.02 * (0.13 + 0.11 + 0.09 + 0.07 + 0.05 + 0.03 + 0.01), rel=1e-12)
     gp = goda_wall_pressure(A.H_used, A.T_used, A.h_toe, A.slope, rho)
     assert st["goda"] == gp
     assert st["goda_force"] == pytest.approx(gp.force(z0 - SWL, z1 - SWL), rel=1e-12)

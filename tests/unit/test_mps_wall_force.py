@@ -83,4 +83,8 @@ def test_recorded_in_probes_dataset():
         m.step()
     ds = m.probes_dataset()
     assert ds.F.attrs["units"] == "N m-1" and ds.F.attrs["water_side"] == "-x"
+    # the column's heights, for the report's still-water reading (coupling.report.wall_force_design)
+    z = np.asarray(ds.F.attrs["column_z_m"])
+    assert ds.F.attrs["particle_spacing_m"] == m.d0 and z.size >= 2
+    assert np.allclose(np.diff(z), m.d0) and z[0] >= ds.F.attrs["z_min_m"] and z[-1] <= ds.F.attrs["z_max_m"]
     assert np.all(np.isfinite(ds.F.values)) and ds.F.values[-1] > 0.0
