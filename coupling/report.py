@@ -23,7 +23,8 @@ Goda (2009) prediction, and the ratios q_sim / q_formula.  When probes.nc has wa
 over the same window (:func:`wall_force_stats`), the still-water force on the probe's span, and beside the
 measured wave part (force minus still-water force) Goda's (2000) design wave force on that span
 (:func:`wall_force_design`, coupling.formulas.goda_wall_pressure) at the height and period handed to the
-overtopping formulas.
+overtopping formulas.  With the runner's cost attributes (coupling.runner.cost_attrs) summary.md ends with the
+run's cost (:func:`run_cost`); a sweep's report adds ``accuracy_cost.csv`` (:func:`accuracy_cost_rows`).
 
 Simulated q: the cumulative volume V(t) over the analysis window [t_skip, t_end] (t_skip default:
 the larger of the nest ramp and 20 % of the record), q = (V(t_end) - V(t_skip)) / (t_end - t_skip).
@@ -261,9 +262,51 @@ class RunAnalysis:
     wave_T: float  # length of one "wave" of the bootstrap [s]
     rows: list  # per counter: dict(counter, rate: OvertoppingRate, Rc, eurotop, goda)
     forces: dict  # per wall_force probe: its wall_force_stats over [t_skip, t_end]
+    cost: list = field(default_factory=list)  # run_cost of the far and near field
 
 
 FORCE_UNITS = "N m-1"
+COST_SPLIT = ("neighbours", "explicit", "ppe_assembly", "ppe_solve", "correction")
+
+
+def run_cost(part: str, ds: xr.Dataset | None) -> dict | None:
+    """The cost of one model's run from its probes file's global attributes (coupling.runner.cost_attrs):
+    steps, simulated and wall seconds, wall per simulated second; for the near field its fluid particles,
+    particle-steps/s, the time split and the PPE iterations per step.  None for a file without them (written
+    before 2026-12-23)."""
+    if ds is None or "run_wall_s" not in ds.attrs:
+        return None
+    a = ds.attrs
+    steps, wall, sim = int(a["run_steps"]), float(a["run_wall_s"]), float(a["run_sim_s"])
+    out = dict(part=part, steps=steps, sim_s=sim, wall_s=wall, wall_per_sim_s=wall / sim if sim > 0 else None,
+               particles=None, particle_steps_per_s=None, split={}, ppe_iterations_per_step=None)
+    if "fluid_particles_initial" in a:
+        n = int(a["fluid_particles_initial"])
+        out["particles"] = n
+        out["particle_steps_per_s"] = n * steps / wall if wall > 0 else None
+    out["split"] = {k: float(a[f"run_wall_s_{k}"]) for k in COST_SPLIT if f"run_wall_s_{k}" in a}
+    if "run_ppe_iterations" in a and steps > 0:
+        out["ppe_iterations_per_step"] = int(a["run_ppe_iterations"]) / steps
+    return out
+
+
+def _cost_lines(cost: list) -> list[str]:
+    if not cost:
+        return []
+    out = ["", "Cost of the run (wall-clock seconds of each model's stepping loop, snapshots included):", "",
+           "| part | steps | simulated [s] | wall [s] | wall per simulated s | fluid particles | particle-steps/s |",
+           "|---|---|---|---|---|---|---|"]
+    for c in cost:
+        out.append(f"| {c['part']} | {c['steps']} | {_fmt(c['sim_s'])} | {_fmt(c['wall_s'], '.4g')} | "
+                   f"{_fmt(c['wall_per_sim_s'], '.4g')} | {_fmt(c['particles'], 'd')} | "
+                   f"{_fmt(c['particle_steps_per_s'], '.3g')} |")
+    for c in cost:
+        if c["split"] and c["wall_s"] > 0:
+            parts = ", ".join(f"{k.replace('_', ' ')} {100 * v / c['wall_s']:.0f} %" for k, v in c["split"].items())
+            it = c["ppe_iterations_per_step"]
+            out.append(f"\n{c['part']}: {parts}" + (f"; {it:.1f} PPE iterations per step" if it is not None else "")
+                       + ".")
+    return out
 
 
 def wall_force_stats(time, force, t_from: float, wave_period: float) -> dict:
@@ -479,8 +522,9 @@ def analyse_run(out_dir: str | Path, *, toe: str | None = None, freeboard_m: flo
                   **wall_force_design(probes[v].attrs, swl, *_rho_g_d0(scene), H_used, T_used, h_toe, slope,
                                       _is_regular(basis))}
               for v in probes.data_vars if probes[v].attrs.get("units") == FORCE_UNITS}
+    cost = [c for c in (run_cost("far field", far_probes), run_cost("near field", probes)) if c is not None]
     return RunAnalysis(out_dir, scene, probes, far_probes, gauges, t_nf, t_end, t0, toe_name, Hm0, Tm10, basis,
-                       H_used, T_used, h_how, t_how, h_toe, slope, t_skip, wave_T, rows, forces)
+                       H_used, T_used, h_how, t_how, h_toe, slope, t_skip, wave_T, rows, forces, cost)
 
 
 def make_report(out_dir: str | Path, *, toe: str | None = None, freeboard_m: float | None = None,
@@ -681,6 +725,7 @@ def write_run_report(A: RunAnalysis) -> list[Path]:
                   "default corrected gradient under-reads impact loads by 10-20 %, README \"Known limits\"):", "",
                   *_force_table(A.forces.items(), member=False)]
     lines += _goda_lines(A.forces.values())
+    lines += _cost_lines(A.cost)
     lines += ["", "Files: " + ", ".join(q.name for q in written if q.suffix == ".png")]
     p = rdir / "summary.md"
     p.write_text("\n".join(lines) + "\n")
@@ -707,6 +752,47 @@ def sweep_members(sweep_dir: str | Path) -> tuple[list[Path], list[str]]:
     if not ok:
         raise ValueError(f"{table}: no member ended ok ({'; '.join(skipped)})")
     return ok, skipped
+
+
+def sweep_varied(sweep_dir: str | Path) -> dict[str, dict[str, str]]:
+    """The values each member of a sweep was given: ``{member: {key: value}}`` from the columns of
+    ``sweep_dir/sweep.csv`` between ``member`` and ``status``."""
+    with open(Path(sweep_dir) / "sweep.csv", newline="") as f:
+        rd = csv.reader(f)
+        head = next(rd)
+        keys = head[1:head.index("status")]
+        return {row[0]: dict(zip(keys, row[1:1 + len(keys)])) for row in rd if row}
+
+
+def accuracy_cost_rows(analyses: list[RunAnalysis], varied: dict) -> tuple[list[str], list[list]]:
+    """The sweep's accuracy-against-cost table, one row per member: the values it was given, the near field's
+    fluid particles, steps, wall seconds, wall per simulated second and particle-steps/s, then per counter q
+    and q / EurOtop 2018, per wall_force probe the mean per-wave peak's wave part and its ratio to Goda (2000)."""
+    keys = list(next(iter(varied.values()), {}).keys())
+    counters = [r["counter"] for r in analyses[0].rows]
+    probes = list(analyses[0].forces)
+    hdr = ["member", *keys, "fluid_particles", "near_steps", "near_wall_s", "near_wall_per_sim_s",
+           "particle_steps_per_s"]
+    for c in counters:
+        hdr += [f"{c}_q_m3_s_m", f"{c}_ratio_eurotop"]
+    for f in probes:
+        hdr += [f"{f}_mean_wave_peak_minus_still_N_m", f"{f}_ratio_goda"]
+    rows = []
+    for a in analyses:
+        near = next((c for c in a.cost if c["part"] == "near field"), None) or {}
+        row = [a.out_dir.name, *(varied.get(a.out_dir.name, {}).get(k, "") for k in keys), near.get("particles"),
+               near.get("steps"), near.get("wall_s"), near.get("wall_per_sim_s"), near.get("particle_steps_per_s")]
+        for c in counters:
+            r = next((r for r in a.rows if r["counter"] == c), None)
+            q = None if r is None else r["rate"].q_m3_s_m
+            eo = None if r is None or r["eurotop"] is None else r["eurotop"].q_m3_s_m
+            row += [q, q / eo if q is not None and eo else None]
+        for f in probes:
+            st = a.forces.get(f)
+            cells = _force_cells(st) if st is not None else [None] * 12
+            row += [cells[7], cells[11]]
+        rows.append(row)
+    return hdr, rows
 
 
 def pool(analyses: list[RunAnalysis], n_boot: int = 2000, seed: int = 0) -> list[dict]:
@@ -870,6 +956,12 @@ def make_sweep_report(sweep_dir: str | Path, **kw) -> list[Path]:
         lines += ["", "Wall forces per unit width, members pooled (wall_force probes over each member's q window; "
                   "Goda at the pooled H and T):", "", *_force_table([(f["probe"], f) for f in forces], member=True)]
         lines += _goda_lines(forces)
+    hdr_ac, rows_ac = accuracy_cost_rows(analyses, sweep_varied(sweep_dir))
+    _write_csv(rdir / "accuracy_cost.csv", hdr_ac, rows_ac, written)
+    lines += ["", "Accuracy against cost, per member (near field; accuracy_cost.csv):", "",
+              "| " + " | ".join(hdr_ac) + " |", "|" + "---|" * len(hdr_ac)]
+    for row in rows_ac:
+        lines.append("| " + " | ".join(v if isinstance(v, str) else _fmt(v, ".4g") for v in row) + " |")
     lines += ["", "Per member: summary.csv and mNNN/report/summary.md."]
     if skipped:
         lines += ["", "Not pooled (did not end ok): " + "; ".join(skipped)]

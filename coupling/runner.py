@@ -84,10 +84,28 @@ class Snapshotter:
         return wrote
 
 
-def _write_outputs(model: Any, out_dir: Path, scene_json: str, label: str) -> list[Path]:
-    """Write every dataset of ``model.outputs()``; all are attempted, the first failure is raised."""
+def cost_attrs(model: Any, steps: int, wall_s: float, sim_s: float) -> dict:
+    """What the run cost, as global attributes of every file it writes (read by ``flume-nest report``'s cost
+    table): ``run_steps``, ``run_wall_s`` (the stepping loop's wall-clock seconds, snapshots included),
+    ``run_sim_s``, and per entry of the model's ``timers`` (when it has them, e.g. mps.model.MPSModel's
+    neighbours / explicit / PPE assembly / PPE solve / correction) ``run_wall_s_<name>``, and the model's
+    ``ppe_iterations`` total as ``run_ppe_iterations``."""
+    out = {"run_steps": int(steps), "run_wall_s": float(wall_s), "run_sim_s": float(sim_s)}
+    for k, v in (getattr(model, "timers", None) or {}).items():
+        out[f"run_wall_s_{k}"] = float(v)
+    if getattr(model, "ppe_iterations", None) is not None:
+        out["run_ppe_iterations"] = int(model.ppe_iterations)
+    return out
+
+
+def _write_outputs(model: Any, out_dir: Path, scene_json: str, label: str, attrs: dict | None = None) -> list[Path]:
+    """Write every dataset of ``model.outputs()`` (with ``attrs`` added to each one's global attributes); all
+    are attempted, the first failure is raised."""
     written, first_error = [], None
     for name, ds in model.outputs().items():
+        if attrs:
+            ds = ds.copy(deep=False)
+            ds.attrs.update(attrs)
         try:
             written.append(write_netcdf(ds, out_dir / name, scene_json,
                                         title=f"flume-nest {label} {Path(name).stem}".replace("  ", " ")))
@@ -172,7 +190,8 @@ def run_model(model: Any, out_dir: str | Path, scene_json: str, progress: bool =
                                 f"{model.status()}", refresh=True)
         bar.close()
     if interrupted:
-        _write_outputs(model, out_dir, scene_json, label)
+        _write_outputs(model, out_dir, scene_json, label,
+                       cost_attrs(model, model.step_count - steps0, wall, float(model.t) - t0))
         print(f"{label or 'run'}: interrupted at t={model.t:.6g} s; outputs so far written to {out_dir}",
               file=sys.stderr)
         raise KeyboardInterrupt
@@ -183,7 +202,8 @@ def run_model(model: Any, out_dir: str | Path, scene_json: str, progress: bool =
             snaps.write(model, note=note)
         except OutputError as exc:  # a model that did not keep its last good state
             print(f"{label or 'run'}: final snapshot not written: {exc}", file=sys.stderr)
-    written = _write_outputs(model, out_dir, scene_json, label)
+    written = _write_outputs(model, out_dir, scene_json, label,
+                             cost_attrs(model, model.step_count - steps0, wall, float(model.t) - t0))
     if diverged:
         print(f"{label or 'run'}: diverged at t={model.t:.6g} s after {model.step_count} steps: {diverged} "
               f"(outputs up to the last good state are in {out_dir})", file=sys.stderr)

@@ -323,3 +323,34 @@ def test_report_wall_force_against_goda(tmp_path):
                                                               rel=1e-9)
     md = (tmp_path / "report" / "summary.md").read_text()
     assert "Goda (2000) wave pressure on a plain vertical wall" in md and gp.design_basis in md
+
+
+def test_report_cost_table(tmp_path):
+    """The runner's cost attributes (coupling.runner.cost_attrs) make the report's cost table."""
+    from coupling.report import analyse_run
+
+    _write_run(tmp_path, np.full(37, 1e-4))
+    for f, extra in ((tmp_path / "probes.nc", dict(fluid_particles_initial=2000, run_wall_s_ppe_solve=30.0,
+                                                   run_wall_s_neighbours=10.0, run_ppe_iterations=12000)),
+                     (tmp_path / "far_field" / "probes.nc", {})):
+        with xr.open_dataset(f) as ds:
+            ds = ds.load()
+        ds.attrs.update(run_steps=1000 if "fluid_particles_initial" in extra else 500, run_wall_s=80.0,
+                        run_sim_s=DUR, **extra)
+        ds.to_netcdf(f, mode="w")
+    A = analyse_run(tmp_path)
+    far, near = A.cost
+    assert far["part"] == "far field" and far["steps"] == 500 and far["particles"] is None
+    assert near["steps"] == 1000 and near["wall_per_sim_s"] == pytest.approx(80.0 / DUR)
+    assert near["particle_steps_per_s"] == pytest.approx(2000 * 1000 / 80.0)
+    assert near["ppe_iterations_per_step"] == pytest.approx(12.0)
+    assert near["split"] == {"neighbours": 10.0, "ppe_solve": 30.0}
+    make_report(tmp_path)
+    md = (tmp_path / "report" / "summary.md").read_text()
+    assert "| near field | 1000 | 60 | 80 | 1.333 | 2000 | 2.5e+04 |" in md
+    assert "near field: neighbours 12 %, ppe solve 38 %; 12.0 PPE iterations per step." in md
+    # a run written before the cost attributes: no table
+    old = tmp_path / "old"
+    old.mkdir()
+    _write_run(old, np.full(37, 1e-4))
+    assert analyse_run(old).cost == []

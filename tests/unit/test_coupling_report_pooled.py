@@ -113,7 +113,18 @@ def test_sweep_report_and_cli(tmp_path, capsys):
     assert [r["member"] for r in rows] == ["pooled", "m000", "m001"]
     assert int(rows[0]["waves"]) == int(rows[1]["waves"]) + int(rows[2]["waves"])
     files = make_sweep_report(tmp_path, freeboard_m=0.03)
-    assert float(next(csv.DictReader(open(files[-2])))["freeboard_Rc_m"]) == 0.03
+    rows = list(csv.DictReader(open(tmp_path / "report" / "summary.csv")))
+    assert float(rows[0]["freeboard_Rc_m"]) == 0.03
+    # accuracy against cost, one row per member: the varied value, q and its EurOtop ratio (no cost attributes
+    # in these synthetic files: empty cells)
+    assert tmp_path / "report" / "accuracy_cost.csv" in files
+    ac = list(csv.DictReader(open(tmp_path / "report" / "accuracy_cost.csv")))
+    assert [r["member"] for r in ac] == ["m000", "m001"] and [r["far_field.wavemaker.seed"] for r in ac] == ["1", "2"]
+    q0 = float(ac[0]["crest_q_m3_s_m"])
+    assert q0 == pytest.approx(float(rows[1]["q_sim_m3_s_m"]), rel=1e-6)
+    assert float(ac[0]["crest_ratio_eurotop"]) == pytest.approx(q0 / float(rows[1]["q_eurotop_m3_s_m"]), rel=1e-6)
+    assert ac[0]["near_steps"] == ""
+    assert "Accuracy against cost, per member" in (tmp_path / "report" / "summary.md").read_text()
 
 
 def test_sweep_of_different_structures_is_refused_before_writing(tmp_path, capsys):
