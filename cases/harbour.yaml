@@ -66,6 +66,14 @@
 #   58 waves 6.1e-2 ... 1.26e-1), 0.55 of EurOtop 2018 (0.168 at the pooled Hm0 / T_m-1,0; branch impulsive) and
 #   0.97 of Goda 2009 (9.5e-2); q_apron_end 4.9e-2.  So one window's "0.35-0.47 of EurOtop" was partly the window:
 #   the sea state sits at ~0.55 of EurOtop and on Goda, still at d0 = 0.3 m (Hm0 = 8 d0).
+#   RESOLUTION (2026-12-23, seed 1, this scene with d0 = 0.15 m: paddle box [-0.6, 0], counters' crest lines at the
+#   top wall row's centre 6.825 / 6.525 m, dt_max 4 ms; 10 240 fluid particles, 10.7 min end to end on 2 cores
+#   against 3.2 min): q_crest 9.8e-2 m3/s/m (95 % 4.7e-2 ... 1.6e-1, 6 of 8 waves; 0.50 of EurOtop, 0.81 of Goda)
+#   against 9.6e-2 at d0 = 0.3 m the same day (0.48, 0.79); gauges' Hm0 2.57 / 3.00 / 4.39 m against 2.55 / 2.98 /
+#   4.40 m.  Halving d0 does not move q: the ~0.5 of EurOtop is not the resolution (EurOtop's impulsive eq 7.7 has
+#   a coefficient 0.011 +- 0.0045, i.e. +-40 % at one sigma, and 8 waves).  The wall force sharpens with
+#   resolution: per-wave peaks 206 against 175 kN/m, largest 286 against 216 (wave part 1.08 against 0.73 of
+#   Goda 2000).
 #
 # Run time (end to end, `flume-nest run cases/harbour.yaml --out DIR` or benchmarks/nest_harbour.py): idle box,
 # 2026-12-16: 132.5 s (far field 1.1 s, coupler 0.05 s, near field 130.7 s for 15 007 steps, 2.9e5 fluid
