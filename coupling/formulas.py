@@ -202,6 +202,38 @@ class OvertoppingPrediction:
     dimensionless: float  # q / sqrt(g H^3)
     in_range: bool  # inside the formula's stated validity range
     note: str = ""
+    q_5_m3_s_m: float = float("nan")  # the formula's 5 % / 95 % quantiles (its coefficients' uncertainty)
+    q_95_m3_s_m: float = float("nan")
+
+
+#: EurOtop 2018's coefficients as normal variables (mean, sigma) per branch; the manual's probabilistic use
+#: (its 5 % / 95 % lines) treats them so.  Sigmas as listed in the module docstring.
+EUROTOP_COEFFICIENTS = {
+    "7.1": ((0.047, 0.007), (2.35, 0.23)),
+    "7.5": ((0.05, 0.012), (2.78, 0.17)),
+    "7.7": ((0.011, 0.0045),),
+    "7.8": ((0.0014, 0.0006),),
+}
+
+
+def _eurotop_dimensionless(eq: str, coef, r, f):
+    """q / sqrt(g Hm0^3) of EurOtop 2018 eq ``eq`` for coefficients ``coef`` (scalars or arrays), Rc/Hm0 = r,
+    f = (Hm0 / (h s_m-1,0))^0.5."""
+    if eq == "7.1":
+        return coef[0] * np.exp(-((coef[1] * r) ** 1.3))
+    if eq == "7.5":
+        return coef[0] * np.exp(-coef[1] * r)
+    if eq == "7.7":
+        return coef[0] * f * np.exp(-2.2 * r)
+    return coef[0] * f * r ** -3.0
+
+
+def _eurotop_band(eq: str, r, f, scale, n: int = 20000, seed: int = 0) -> tuple[float, float]:
+    """5 % and 95 % quantiles of q when the coefficients of eq ``eq`` are independent normal variables."""
+    rng = np.random.default_rng(seed)
+    coef = [rng.normal(mu, sd, n) for mu, sd in EUROTOP_COEFFICIENTS[eq]]
+    lo, hi = np.quantile(_eurotop_dimensionless(eq, coef, r, f), [0.05, 0.95])
+    return float(lo * scale), float(hi * scale)
 
 
 def eurotop2018_vertical(Hm0_m: float, Tm10_s: float, h_m: float, Rc_m: float,
@@ -213,7 +245,9 @@ def eurotop2018_vertical(Hm0_m: float, Tm10_s: float, h_m: float, Rc_m: float,
     (> 0.23, eq 7.5) or impulsive (<= 0.23; eq 7.7 for Rc/Hm0 < 1.35, eq 7.8 for Rc/Hm0 >= 1.35).
     ``foreshore=False`` forces eq 7.1, ``True`` forces the foreshore branches.
     Rc <= 0 is outside every branch's range: the eq 7.1 value at Rc = 0 (0.047) is returned
-    with ``in_range=False``.
+    with ``in_range=False``.  ``q_5_m3_s_m`` / ``q_95_m3_s_m``: the 5 % and 95 % quantiles of q with the branch's
+    coefficients as independent normal variables (``EUROTOP_COEFFICIENTS``; 20 000 samples, fixed seed), the
+    manual's probabilistic reading of its mean-value formulas.
     """
     if Hm0_m <= 0 or h_m <= 0 or Tm10_s <= 0:
         raise ValueError("Hm0, h and T_m-1,0 must be > 0")
@@ -225,24 +259,23 @@ def eurotop2018_vertical(Hm0_m: float, Tm10_s: float, h_m: float, Rc_m: float,
     if r <= 0:
         return OvertoppingPrediction(0.047 * scale, "zero or negative freeboard", "EurOtop 2018 eq 7.1 at Rc=0",
                                      0.047, False, "Rc <= 0 outside the vertical-wall formulas")
+    f = 1.0
     if not use_foreshore:
-        qd = 0.047 * np.exp(-((2.35 * r) ** 1.3))
-        return OvertoppingPrediction(qd * scale, "no influencing foreshore", "EurOtop 2018 eq 7.1", qd, True)
-    param = h_m ** 2 / (Hm0_m * L)
-    if param > 0.23:
-        qd = 0.05 * np.exp(-2.78 * r)
-        return OvertoppingPrediction(qd * scale, "foreshore, non-impulsive", "EurOtop 2018 eq 7.5", qd, True,
-                                     f"h^2/(Hm0 L_m-1,0) = {param:.3g} > 0.23")
-    f = np.sqrt(Hm0_m / (h_m * s))
-    if r < 1.35:
-        qd = 0.011 * f * np.exp(-2.2 * r)
-        eq = "EurOtop 2018 eq 7.7"
-        branch = "foreshore, impulsive, Rc/Hm0 < 1.35"
+        eq, branch, note = "7.1", "no influencing foreshore", ""
     else:
-        qd = 0.0014 * f * r ** -3
-        eq = "EurOtop 2018 eq 7.8"
-        branch = "foreshore, impulsive, Rc/Hm0 >= 1.35"
-    return OvertoppingPrediction(qd * scale, branch, eq, qd, True, f"h^2/(Hm0 L_m-1,0) = {param:.3g} <= 0.23")
+        param = h_m ** 2 / (Hm0_m * L)
+        if param > 0.23:
+            eq, branch, note = "7.5", "foreshore, non-impulsive", f"h^2/(Hm0 L_m-1,0) = {param:.3g} > 0.23"
+        else:
+            f = np.sqrt(Hm0_m / (h_m * s))
+            note = f"h^2/(Hm0 L_m-1,0) = {param:.3g} <= 0.23"
+            if r < 1.35:
+                eq, branch = "7.7", "foreshore, impulsive, Rc/Hm0 < 1.35"
+            else:
+                eq, branch = "7.8", "foreshore, impulsive, Rc/Hm0 >= 1.35"
+    qd = float(_eurotop_dimensionless(eq, [mu for mu, _ in EUROTOP_COEFFICIENTS[eq]], r, f))
+    lo, hi = _eurotop_band(eq, r, f, scale)
+    return OvertoppingPrediction(qd * scale, branch, f"EurOtop 2018 eq {eq}", qd, True, note, lo, hi)
 
 
 def goda2009_vertical(H_m: float, h_m: float, hc_m: float, seabed_slope: float,

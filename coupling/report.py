@@ -224,7 +224,13 @@ def _formula_cells(q, eurotop, goda) -> list:
 
     return [eurotop.q_m3_s_m if eurotop else None,
             f"{eurotop.branch} ({eurotop.equation})" if eurotop else "n/a",
-            goda.q_m3_s_m if goda else None, ratio(eurotop), ratio(goda)]
+            goda.q_m3_s_m if goda else None, ratio(eurotop), ratio(goda),
+            eurotop.q_5_m3_s_m if eurotop else None, eurotop.q_95_m3_s_m if eurotop else None]
+
+
+def _band(row, k: int = 19) -> str:
+    """'lo … hi' of the EurOtop 90 % band in a table row whose _formula_cells start at k - 5."""
+    return f"{_fmt(row[k], '.2e')} … {_fmt(row[k + 1], '.2e')}"
 
 
 def _write_csv(path: Path, header: list, table: list, written: list) -> None:
@@ -681,7 +687,8 @@ def write_run_report(A: RunAnalysis) -> list[Path]:
     hdr = ["counter", "Hm0_toe_m", "Tm10_toe_s", "wave_basis", "H_formula_m", "T_formula_s",
            "toe_depth_m", "seabed_slope", "freeboard_Rc_m",
            "q_sim_m3_s_m", "q_sim_low", "q_sim_high", "waves", "overtopping_waves",
-           "q_eurotop_m3_s_m", "eurotop_branch", "q_goda2009_m3_s_m", "ratio_sim_eurotop", "ratio_sim_goda"]
+           "q_eurotop_m3_s_m", "eurotop_branch", "q_goda2009_m3_s_m", "ratio_sim_eurotop", "ratio_sim_goda",
+           "q_eurotop_5pct_m3_s_m", "q_eurotop_95pct_m3_s_m"]
     table = []
     for r in rows:
         rt, eo, gd = r["rate"], r["eurotop"], r["goda"]
@@ -698,17 +705,17 @@ def write_run_report(A: RunAnalysis) -> list[Path]:
     lines.append(f"Waves: {basis}. Formulas use H = {_fmt(H_used)} m ({h_how}) and T = {_fmt(T_used)} s ({t_how}); "
                  "EurOtop takes H as Hm0, Goda (2009) as H1/3.")
     lines.append(f"Simulated q over t = {_fmt(t_skip)} … {_fmt(t_end)} s (near-field time); interval: 95 % bootstrap "
-                 f"over waves of {_fmt(wave_T)} s.")
+                 f"over waves of {_fmt(wave_T)} s. EurOtop's 90 % band: its coefficients' uncertainty (5 % … 95 %).")
     lines.append("")
     lines.append("| counter | Rc [m] | q sim [m³/s/m] | 95 % interval | overtopping waves | EurOtop 2018 [m³/s/m] | "
-                 "branch | Goda 2009 [m³/s/m] | sim/EurOtop | sim/Goda |")
-    lines.append("|---|---|---|---|---|---|---|---|---|---|")
+                 "EurOtop 90 % band | branch | Goda 2009 [m³/s/m] | sim/EurOtop | sim/Goda |")
+    lines.append("|---|---|---|---|---|---|---|---|---|---|---|")
     for r, row in zip(rows, table):
         rt = r["rate"]
         lines.append(f"| {r['counter']} | {_fmt(r['Rc'])} | {_fmt(rt.q_m3_s_m, '.3e')} | "
                      f"{_fmt(rt.q_low, '.3e')} … {_fmt(rt.q_high, '.3e')} | {rt.n_overtopping} / {rt.n_waves} | "
-                     f"{_fmt(row[14], '.3e')} | {row[15]} | {_fmt(row[16], '.3e')} | {_fmt(row[17], '.3g')} | "
-                     f"{_fmt(row[18], '.3g')} |")
+                     f"{_fmt(row[14], '.3e')} | {_band(row)} | {row[15]} | {_fmt(row[16], '.3e')} | "
+                     f"{_fmt(row[17], '.3g')} | {_fmt(row[18], '.3g')} |")
     notes = [f"- {r['counter']}: no freeboard (give the counter a crest_z_m/freeboard_m attribute or --freeboard)"
              for r in rows if r["Rc"] is None]
     if any(r["eurotop"] is not None and not r["eurotop"].in_range for r in rows):
@@ -916,7 +923,8 @@ def make_sweep_report(sweep_dir: str | Path, **kw) -> list[Path]:
 
     hdr = ["member", "counter", "Hm0_toe_m", "Tm10_toe_s", "H_formula_m", "T_formula_s", "toe_depth_m",
            "seabed_slope", "freeboard_Rc_m", "q_sim_m3_s_m", "q_sim_low", "q_sim_high", "waves", "overtopping_waves",
-           "q_eurotop_m3_s_m", "eurotop_branch", "q_goda2009_m3_s_m", "ratio_sim_eurotop", "ratio_sim_goda"]
+           "q_eurotop_m3_s_m", "eurotop_branch", "q_goda2009_m3_s_m", "ratio_sim_eurotop", "ratio_sim_goda",
+           "q_eurotop_5pct_m3_s_m", "q_eurotop_95pct_m3_s_m"]
 
     table = []
     for pr in pooled:
@@ -939,13 +947,13 @@ def make_sweep_report(sweep_dir: str | Path, **kw) -> list[Path]:
              f"Incident waves pooled by energy: Hm0 = {_fmt(pr0['Hm0'])} m, T_m-1,0 = {_fmt(pr0['Tm10'])} s; formulas "
              f"at H = {_fmt(pr0['H_used'])} m, T = {_fmt(pr0['T_used'])} s ({analyses[0].basis}), toe depth h = "
              f"{_fmt(pr0['h_toe'])} m, seabed slope tan θ = {_fmt(pr0['slope'])}.", "",
-             "| counter | Rc [m] | q sim [m³/s/m] | 95 % interval | overtopping waves | EurOtop 2018 [m³/s/m] | branch | "
-             "Goda 2009 [m³/s/m] | sim/EurOtop | sim/Goda | members' EurOtop, mean |",
-             "|---|---|---|---|---|---|---|---|---|---|---|"]
+             "| counter | Rc [m] | q sim [m³/s/m] | 95 % interval | overtopping waves | EurOtop 2018 [m³/s/m] | "
+             "EurOtop 90 % band | branch | Goda 2009 [m³/s/m] | sim/EurOtop | sim/Goda | members' EurOtop, mean |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for pr, row in zip(pooled, table):
         lines.append(f"| {pr['counter']} | {_fmt(pr['Rc'])} | {_fmt(pr['q'], '.3e')} | {_fmt(pr['q_low'], '.3e')} … "
                      f"{_fmt(pr['q_high'], '.3e')} | {pr['n_overtopping']} / {pr['n_waves']} | {_fmt(row[14], '.3e')} "
-                     f"| {row[15]} | {_fmt(row[16], '.3e')} | {_fmt(row[17], '.3g')} | {_fmt(row[18], '.3g')} | "
+                     f"| {_band(row)} | {row[15]} | {_fmt(row[16], '.3e')} | {_fmt(row[17], '.3g')} | {_fmt(row[18], '.3g')} | "
                      f"{_fmt(pr['member_eurotop_mean'], '.3e')} |")
     forces = pool_wall_forces(analyses, pr0["H_used"], pr0["T_used"])
     if forces:

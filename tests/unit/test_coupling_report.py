@@ -102,8 +102,10 @@ def test_report_on_synthetic_run(tmp_path):
     assert eo.branch in r["eurotop_branch"]
     assert float(r["q_goda2009_m3_s_m"]) == pytest.approx(gd.q_m3_s_m, rel=1e-12)
     assert float(r["ratio_sim_eurotop"]) == pytest.approx(expected / eo.q_m3_s_m, rel=1e-9)
+    assert float(r["q_eurotop_5pct_m3_s_m"]) == pytest.approx(eo.q_5_m3_s_m, rel=1e-9)
+    assert float(r["q_eurotop_95pct_m3_s_m"]) == pytest.approx(eo.q_95_m3_s_m, rel=1e-9)
     md = (tmp_path / "report" / "summary.md").read_text()
-    assert "| crest |" in md and eo.equation in md
+    assert "| crest |" in md and eo.equation in md and f"{eo.q_5_m3_s_m:.2e} … {eo.q_95_m3_s_m:.2e}" in md
 
 
 def test_report_overrides_and_errors(tmp_path):

@@ -131,6 +131,21 @@ def test_eurotop_seed_case_is_impulsive():
     assert p.branch == "foreshore, impulsive, Rc/Hm0 < 1.35"
 
 
+def test_eurotop_uncertainty_band():
+    # eq 7.7 is linear in its one uncertain coefficient 0.011 (sigma 0.0045): 5 % / 95 % = (0.011 -+ 1.645 sigma)
+    p = eurotop2018_vertical(0.143, 1.21, 0.15, 0.025)
+    assert p.equation.endswith("7.7")
+    assert p.q_5_m3_s_m / p.q_m3_s_m == pytest.approx((0.011 - 1.645 * 0.0045) / 0.011, rel=0.03)
+    assert p.q_95_m3_s_m / p.q_m3_s_m == pytest.approx((0.011 + 1.645 * 0.0045) / 0.011, rel=0.03)
+    # two uncertain coefficients (eq 7.1, 7.5): a band around the mean-coefficient value, wider at higher Rc
+    for args, eq in [((1.0, 6.0, 10.0, 1.0), "7.1"), ((1.0, 4.0, 3.5, 1.0), "7.5")]:
+        lo = eurotop2018_vertical(*args)
+        hi_rc = eurotop2018_vertical(*args[:3], 2.0)
+        assert lo.equation.endswith(eq) and hi_rc.equation.endswith(eq)
+        assert lo.q_5_m3_s_m < lo.q_m3_s_m < lo.q_95_m3_s_m
+        assert hi_rc.q_95_m3_s_m / hi_rc.q_5_m3_s_m > lo.q_95_m3_s_m / lo.q_5_m3_s_m
+
+
 # ------------------------------------------------------------------ Goda 2009
 def test_goda2009_hand_value():
     # H = 1, h = 2, hc = 1, tan theta = 1/30 (hand computation):
