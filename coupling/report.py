@@ -272,6 +272,7 @@ class RunAnalysis:
 
 
 FORCE_UNITS = "N m-1"
+MOMENT_UNITS = "N m m-1"  # wall_moment probes
 COST_SPLIT = ("neighbours", "explicit", "ppe_assembly", "ppe_solve", "correction")
 
 
@@ -345,6 +346,10 @@ def _rho_g_d0(scene: dict) -> tuple[float, float, float]:
             float(near.get("particle_spacing_m", 0.0) or 0.0))
 
 
+def _is_moment(var) -> bool:
+    return var.attrs.get("units") == MOMENT_UNITS
+
+
 def _is_regular(basis: str) -> bool:
     return basis in ("regular", "given (regular)")
 
@@ -355,9 +360,11 @@ def _mean_slope(analyses: list) -> float | None:
 
 
 def wall_force_design(attrs: dict, swl: float | None, rho: float, g: float, d0: float, H: float | None,
-                      T: float | None, h: float | None, slope: float | None, regular: bool) -> dict:
+                      T: float | None, h: float | None, slope: float | None, regular: bool,
+                      moment: bool = False) -> dict:
     """What a wall_force probe's statistics are compared with, on the probe's span z_min ... z_max (from its
-    attributes):
+    attributes); for a wall_moment probe (``moment``) the same quantities as moments about its ``about_z_m``
+    (default z_min_m), each pressure weighted by its lever arm z - about_z_m:
 
     * ``static_theory``: the still-water force rho g / 2 [(swl - z_b)+^2 - (swl - z_max)+^2], z_b = z_min, or the
       bed swl - h if that is higher;
@@ -378,18 +385,30 @@ def wall_force_design(attrs: dict, swl: float | None, rho: float, g: float, d0: 
         return out
 
     bed = float(z0) if not h else max(float(z0), swl - h)  # no water below the bed
+    axis = attrs.get("about_z_m") if moment else None
+    axis = float(z0) if moment and axis is None else axis
 
-    def still(level):
-        return 0.5 * rho * g * (max(level - bed, 0.0) ** 2 - max(level - float(z1), 0.0) ** 2)
+    def w(z):  # the weight of a pressure at height z: 1 for a force, the lever arm for a moment
+        return z - axis if moment else 1.0
+
+    def still(level):  # rho g integral of (level - z) w(z) over bed ... min(level, z_max): Simpson, exact
+        top = min(level, float(z1))
+        if top <= bed:
+            return 0.0
+        f = [(level - z) * w(z) for z in (bed, 0.5 * (bed + top), top)]
+        return rho * g * (top - bed) * (f[0] + 4.0 * f[1] + f[2]) / 6.0
 
     out["static_theory"], out["static"] = still(swl), still(swl - 0.5 * d0)
     col = attrs.get("column_z_m")
     if col is not None and np.size(col) and attrs.get("particle_spacing_m"):
-        d = float(attrs["particle_spacing_m"])  # the probe's own sum: d0 sum_k p_k at its particles' heights
-        out["static"] = rho * g * d * float(np.sum(np.maximum(swl - 0.5 * d - np.atleast_1d(col).astype(float), 0.0)))
+        d = float(attrs["particle_spacing_m"])  # the probe's own sum: d0 sum_k p_k (w) at its particles' heights
+        zk = np.atleast_1d(col).astype(float)
+        out["static"] = rho * g * d * float(np.sum(np.maximum(swl - 0.5 * d - zk, 0.0) * w(zk)))
     if H and T and h and slope is not None and H > 0 and T > 0 and h > 0 and slope >= 0:
         gp = goda_wall_pressure(H, T, h, slope, rho, regular=regular, g=g)
-        out["goda"], out["goda_force"] = gp, gp.force(float(z0) - swl, float(z1) - swl)
+        lo, hi = float(z0) - swl, float(z1) - swl
+        out["goda"] = gp
+        out["goda_force"] = gp.moment(lo, hi, axis - swl) if moment else gp.force(lo, hi)
     return out
 
 
@@ -407,11 +426,12 @@ def pool_wall_forces(analyses: list, H: float | None = None, T: float | None = N
         peaks = np.concatenate([x["peaks"] for x in st])
         k = int(np.argmax([x["max"] for x in st]))
         a0 = analyses[0]
+        mom = _is_moment(a0.probes[name])
         design = wall_force_design(a0.probes[name].attrs, _swl(a0.scene), *_rho_g_d0(a0.scene), H, T, a0.h_toe,
-                                   _mean_slope(analyses), _is_regular(a0.basis))
+                                   _mean_slope(analyses), _is_regular(a0.basis), moment=mom)
         out.append(dict(probe=name, mean=float(np.dot(n, [x["mean"] for x in st]) / n.sum()), max=st[k]["max"],
                         max_member=analyses[k].out_dir.name, t_max=st[k]["t_max"], waves=int(peaks.size),
-                        mean_wave_peak=float(peaks.mean()) if peaks.size else float("nan"), **design))
+                        mean_wave_peak=float(peaks.mean()) if peaks.size else float("nan"), moment=mom, **design))
     return out
 
 
@@ -526,8 +546,9 @@ def analyse_run(out_dir: str | Path, *, toe: str | None = None, freeboard_m: flo
         rows.append(dict(counter=c, rate=rate, Rc=Rc, eurotop=eo, goda=gd))
     forces = {v: {**wall_force_stats(t_nf, probes[v].values, t_skip, wave_T),
                   **wall_force_design(probes[v].attrs, swl, *_rho_g_d0(scene), H_used, T_used, h_toe, slope,
-                                      _is_regular(basis))}
-              for v in probes.data_vars if probes[v].attrs.get("units") == FORCE_UNITS}
+                                      _is_regular(basis), moment=_is_moment(probes[v])),
+                  "moment": _is_moment(probes[v])}
+              for v in probes.data_vars if probes[v].attrs.get("units") in (FORCE_UNITS, MOMENT_UNITS)}
     cost = [c for c in (run_cost("far field", far_probes), run_cost("near field", probes)) if c is not None]
     return RunAnalysis(out_dir, scene, probes, far_probes, gauges, t_nf, t_end, t0, toe_name, Hm0, Tm10, basis,
                        H_used, T_used, h_how, t_how, h_toe, slope, t_skip, wave_T, rows, forces, cost)
@@ -568,11 +589,30 @@ def _kn(v):
     return _fmt(None if v is None else v / 1e3, ".4g")
 
 
-def _force_table(items, member: bool) -> list[str]:
-    """The markdown table of wall-force statistics (``items``: (probe, statistics) pairs)."""
-    head = "| probe | mean [kN/m] | max [kN/m] | " + ("in member, at t [s]" if member else "at t [s]") + (
-        " | mean of the per-wave peaks [kN/m] | waves | still water: theory, as the probe reads it [kN/m] | "
-        "max − still water | per-wave peaks − still water | Goda 2000 wave force [kN/m] | (max − still)/Goda | "
+def _quantity(st: dict) -> str:
+    return "moment [N m/m]" if st.get("moment") else "force [N/m]"
+
+
+def _load_tables(items, member: bool, title: str) -> list[str]:
+    """The markdown tables of wall-load statistics (``items``: (probe, statistics) pairs): the forces under
+    ``title``, then the moments (wall_moment probes) if any."""
+    items = list(items)
+    out = []
+    for moment, what, unit in ((False, "forces", "kN/m"), (True, "moments", "kN m/m")):
+        sel = [(n, st) for n, st in items if bool(st.get("moment")) == moment]
+        if not sel:
+            continue
+        head = title if not moment else ("Wall moments per unit width about each wall_moment probe's axis "
+                                         "(about_z_m), over the same windows:")
+        out += ["", head, "", *_force_table(sel, member, unit, "moment" if moment else "force")]
+    return out
+
+
+def _force_table(items, member: bool, unit: str = "kN/m", what: str = "force") -> list[str]:
+    """The markdown table of wall-force (or moment) statistics (``items``: (probe, statistics) pairs)."""
+    head = f"| probe | mean [{unit}] | max [{unit}] | " + ("in member, at t [s]" if member else "at t [s]") + (
+        f" | mean of the per-wave peaks [{unit}] | waves | still water: theory, as the probe reads it [{unit}] | "
+        f"max − still water | per-wave peaks − still water | Goda 2000 wave {what} [{unit}] | (max − still)/Goda | "
         "(peaks − still)/Goda |")
     out = [head, "|" + "---|" * 12]
     for name, st in items:
@@ -678,7 +718,7 @@ def write_run_report(A: RunAnalysis) -> list[Path]:
                     axf.axhline((st["static"] + st["goda_force"]) / 1e3, color="tab:red", lw=0.9,
                                 label="still water + Goda 2000")
             axf.axvline(t_skip, color="0.6", lw=0.8, ls=":")
-            axf.set_ylabel("force [kN/m]")
+            axf.set_ylabel("moment [kN m/m]" if st.get("moment") else "force [kN/m]")
             axf.legend(fontsize=7, ncol=3)
         axs[-1, 0].set_xlabel("near-field time t [s]")
         _save_figure(fig, rdir / "forces.png", written)
@@ -725,12 +765,13 @@ def write_run_report(A: RunAnalysis) -> list[Path]:
     if notes:
         lines += ["", *notes]
     if A.forces:
-        ftable = [[name, *_force_cells(st), st["waves"]] for name, st in A.forces.items()]
-        _write_csv(rdir / "forces.csv", ["probe", "mean_N_m", "max_N_m", "t_max_s", "mean_wave_peak_N_m",
+        ftable = [[name, _quantity(st), *_force_cells(st), st["waves"]] for name, st in A.forces.items()]
+        _write_csv(rdir / "forces.csv", ["probe", "quantity", "mean_N_m", "max_N_m", "t_max_s", "mean_wave_peak_N_m",
                                          *FORCE_DESIGN_COLUMNS, "waves"], ftable, written)
-        lines += ["", f"Wall forces per unit width over t = {_fmt(t_skip)} … {_fmt(t_end)} s (wall_force probes; the "
-                  "default corrected gradient under-reads impact loads by 10-20 %, README \"Known limits\"):", "",
-                  *_force_table(A.forces.items(), member=False)]
+        lines += _load_tables(A.forces.items(), False,
+                              f"Wall forces per unit width over t = {_fmt(t_skip)} … {_fmt(t_end)} s (wall_force "
+                              "probes; the default corrected gradient under-reads impact loads by 10-20 %, README "
+                              "\"Known limits\"):")
     lines += _goda_lines(A.forces.values())
     lines += _cost_lines(A.cost)
     lines += ["", "Files: " + ", ".join(q.name for q in written if q.suffix == ".png")]
@@ -957,12 +998,13 @@ def make_sweep_report(sweep_dir: str | Path, **kw) -> list[Path]:
                      f"{_fmt(pr['member_eurotop_mean'], '.3e')} |")
     forces = pool_wall_forces(analyses, pr0["H_used"], pr0["T_used"])
     if forces:
-        _write_csv(rdir / "forces.csv", ["probe", "mean_N_m", "max_N_m", "max_member", "t_max_s", "mean_wave_peak_N_m",
-                                        *FORCE_DESIGN_COLUMNS, "waves"],
-                   [[f["probe"], *_force_cells(f)[:2], f["max_member"], *_force_cells(f)[2:], f["waves"]]
-                    for f in forces], written)
-        lines += ["", "Wall forces per unit width, members pooled (wall_force probes over each member's q window; "
-                  "Goda at the pooled H and T):", "", *_force_table([(f["probe"], f) for f in forces], member=True)]
+        _write_csv(rdir / "forces.csv", ["probe", "quantity", "mean_N_m", "max_N_m", "max_member", "t_max_s",
+                                        "mean_wave_peak_N_m", *FORCE_DESIGN_COLUMNS, "waves"],
+                   [[f["probe"], _quantity(f), *_force_cells(f)[:2], f["max_member"], *_force_cells(f)[2:],
+                     f["waves"]] for f in forces], written)
+        lines += _load_tables([(f["probe"], f) for f in forces], True,
+                              "Wall forces per unit width, members pooled (wall_force probes over each member's q "
+                              "window; Goda at the pooled H and T):")
         lines += _goda_lines(forces)
     hdr_ac, rows_ac = accuracy_cost_rows(analyses, sweep_varied(sweep_dir))
     _write_csv(rdir / "accuracy_cost.csv", hdr_ac, rows_ac, written)

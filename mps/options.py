@@ -267,8 +267,21 @@ class WallForceProbe(_Strict):
         return self
 
 
-Probe = Annotated[GaugeProbe | PressureProbe | FrontProbe | CountProbe | OvertoppingProbe | WallForceProbe,
-                  Field(discriminator="kind")]
+class WallMomentProbe(WallForceProbe):
+    """Moment per unit width about the height ``about_z_m`` (default ``z_min_m``, the heel of a wall standing on
+    the bed) of the water's horizontal force on a fixed vertical wall face, over the same particle column as
+    ``wall_force``: M = d0 sum_j p_j (z_j - about_z_m) [N m/m] (positive overturns the wall away from the water).
+    The overturning check of a seawall beside its sliding check (the report compares it with Goda's moment)."""
+
+    kind: Literal["wall_moment"]
+    about_z_m: float | None = Field(None, description="height of the moment's axis [m] (default z_min_m)")
+
+    def axis_z(self) -> float:
+        return self.z_min_m if self.about_z_m is None else self.about_z_m
+
+
+Probe = Annotated[GaugeProbe | PressureProbe | FrontProbe | CountProbe | OvertoppingProbe | WallForceProbe
+                  | WallMomentProbe, Field(discriminator="kind")]
 
 
 class Outflow(_Strict):
@@ -400,7 +413,8 @@ class NearField(_Strict):
                 raise ValueError(f"probes[{k}].name '{p.name}' is used twice")
             names.add(p.name)
             for attr, lo, hi in (("x_m", d.x_min_m, d.x_max_m), ("z_m", d.z_min_m, d.z_max_m),
-                                 ("z_min_m", d.z_min_m, d.z_max_m), ("z_max_m", d.z_min_m, d.z_max_m)):
+                                 ("z_min_m", d.z_min_m, d.z_max_m), ("z_max_m", d.z_min_m, d.z_max_m),
+                                 ("about_z_m", d.z_min_m, d.z_max_m)):
                 v = getattr(p, attr, None)
                 if v is not None and not lo <= v <= hi:
                     raise ValueError(f"probes[{k}].{attr} = {v} must be inside the domain ({lo} … {hi} m)")

@@ -11,7 +11,8 @@ from __future__ import annotations
 import numpy as np
 
 from .kernels.kinds import FLUID, WALL
-from .options import CountProbe, FrontProbe, GaugeProbe, OvertoppingProbe, PressureProbe, WallForceProbe
+from .options import (CountProbe, FrontProbe, GaugeProbe, OvertoppingProbe, PressureProbe, WallForceProbe,
+                      WallMomentProbe)
 
 SPRAY_FRACTION = 0.4
 
@@ -127,7 +128,7 @@ class WallForce:
         self.x_col = float(P.x[cand][np.argmin(depth[cand])])
         if np.any(P.moving[self._column(P)] != 0):
             raise ValueError(f"probes[{index}] ({opt.name}): the wall behind the face x = {opt.x_m} m moves (a "
-                             "wavemaker or an inflow block); wall_force measures fixed walls only")
+                             f"wavemaker or an inflow block); {opt.kind} measures fixed walls only")
         self.comment = (f"d0 x sum of the pressures of the wall particles at x = {self.x_col:g} m, "
                         f"{self.z0:g} <= z <= {self.z1:g} m (the first column behind the face x = {opt.x_m:g} m)")
         self.attrs = {"x_m": opt.x_m, "z_min_m": self.z0, "z_max_m": self.z1, "water_side": opt.water_side,
@@ -139,6 +140,25 @@ class WallForce:
     def sample(self, m) -> float:
         P = m.particles
         return float(self.d0 * P.p[self._column(P) & (P.moving == 0)].sum())
+
+
+class WallMoment(WallForce):
+    """M = d0 sum_j p_j (z_j - z_axis) over the same column as :class:`WallForce` (options.WallMomentProbe)."""
+
+    units = "N m m-1"
+    long_name = "moment per unit width of the water's horizontal force on the wall face"
+
+    def __init__(self, opt: WallMomentProbe, model, index: int):
+        super().__init__(opt, model, index)
+        self.z_axis = opt.axis_z()
+        self.comment = (f"d0 x sum of p (z - {self.z_axis:g} m) over the wall particles at x = {self.x_col:g} m, "
+                        f"{self.z0:g} <= z <= {self.z1:g} m (the first column behind the face x = {opt.x_m:g} m)")
+        self.attrs["about_z_m"] = self.z_axis
+
+    def sample(self, m) -> float:
+        P = m.particles
+        c = self._column(P) & (P.moving == 0)
+        return float(self.d0 * np.sum(P.p[c] * (P.z[c] - self.z_axis)))
 
 
 class Front:
@@ -216,6 +236,8 @@ def build_probes(options, model) -> list:
     for k, p in enumerate(options):
         if isinstance(p, GaugeProbe) and p.method == "column":
             out.append(ColumnGauge(p, model, k))
+        elif isinstance(p, WallMomentProbe):
+            out.append(WallMoment(p, model, k))
         elif isinstance(p, WallForceProbe):
             out.append(WallForce(p, model, k))
         else:

@@ -325,6 +325,35 @@ def test_report_wall_force_against_goda(tmp_path):
                                                               rel=1e-9)
     md = (tmp_path / "report" / "summary.md").read_text()
     assert "Goda (2000) wave pressure on a plain vertical wall" in md and gp.design_basis in md
+    assert "Wall moments" not in md
+
+
+def test_report_wall_moment_against_goda(tmp_path):
+    """A wall_moment probe (units N m m-1, axis about_z_m): still-water moment rho g h^3 / 6 about the bed and
+    Goda's moment about the same axis, in their own table."""
+    from coupling.formulas import goda_wall_pressure
+    from coupling.report import analyse_run
+
+    t, V, tf, eta_f = _write_run(tmp_path, np.full(37, 1e-4))
+    with xr.open_dataset(tmp_path / "probes.nc") as ds:
+        ds = ds.load()
+    z0, z1, rho, g = 0.0, CREST, 1000.0, 9.81
+    still = rho * g * (SWL - z0) ** 3 / 6.0
+    M = still + 5.0 * np.maximum(np.cos(2 * np.pi * t / TW), 0.0)
+    ds["M_wall"] = ("time", M, dict(units="N m m-1", long_name="moment", z_min_m=z0, z_max_m=z1, about_z_m=z0))
+    ds.to_netcdf(tmp_path / "probes.nc", mode="w")
+    A = analyse_run(tmp_path)
+    st = A.forces["M_wall"]
+    assert st["moment"] and st["static_theory"] == pytest.approx(still, rel=1e-12)
+    gp = goda_wall_pressure(A.H_used, A.T_used, A.h_toe, A.slope, rho)
+    assert st["goda_force"] == pytest.approx(gp.moment(z0 - SWL, z1 - SWL, z0 - SWL), rel=1e-12)
+    make_report(tmp_path)
+    with open(tmp_path / "report" / "forces.csv") as f:
+        (row,) = list(csv.DictReader(f))
+    assert row["quantity"] == "moment [N m/m]"
+    assert float(row["max_minus_still_N_m"]) == pytest.approx(M[t >= 12.0].max() - still, rel=1e-9)
+    md = (tmp_path / "report" / "summary.md").read_text()
+    assert "Wall moments per unit width" in md and "Goda 2000 wave moment [kN m/m]" in md
 
 
 def test_report_cost_table(tmp_path):

@@ -216,6 +216,12 @@ def test_goda_wall_pressure_hand_value():
     assert gp.force(-h / 2, 0.0) == pytest.approx(0.5 * (0.5 * (p1 + p2) + p1) * h / 2, rel=1e-12)
     assert gp.force(10.0, 20.0) == 0.0
     assert gp.pressure([-h - 1, -h, 0.0, 1.5 * Hb, 30.0]) == pytest.approx([0.0, p2, p1, 0.0, 0.0])
+    # the textbook moment about the heel (Goda 2000: M = (2 p1 + p3) h'^2 / 6 + (p1 + p4) h' hc* / 2
+    # + (p1 + 2 p4) hc*^2 / 6, p3 = p2 for a wall on the bed)
+    M = (2 * p1 + p2) * h * h / 6 + 0.5 * (p1 + p4) * h * hc + (p1 + 2 * p4) * hc * hc / 6
+    assert gp.moment(-h, hc, -h) == pytest.approx(M, rel=1e-12)
+    # about another axis: M_a = M_heel - (a + h) P
+    assert gp.moment(-h, hc, 0.7) == pytest.approx(M - (0.7 + h) * gp.force(-h, hc), rel=1e-12)
 
 
 def test_goda_wall_pressure_limits_and_bases():

@@ -88,3 +88,21 @@ def test_recorded_in_probes_dataset():
     assert ds.F.attrs["particle_spacing_m"] == m.d0 and z.size >= 2
     assert np.allclose(np.diff(z), m.d0) and z[0] >= ds.F.attrs["z_min_m"] and z[-1] <= ds.F.attrs["z_max_m"]
     assert np.all(np.isfinite(ds.F.values)) and ds.F.values[-1] > 0.0
+
+
+def test_wall_moment_of_a_hydrostatic_field():
+    """wall_moment (mps/probes.WallMoment): M = d0 sum_j p_j (z_j - z_axis) over the wall_force column."""
+    mom = {"kind": "wall_moment", "name": "M", "x_m": 0.6, "z_min_m": 0.0, "z_max_m": 0.4, "water_side": "-x"}
+    m = MPSModel(_tank(_force(0.6, "-x"), mom, {**mom, "name": "M5", "about_z_m": 0.05}))
+    P = m.particles
+    h = 0.2
+    P.p[:] = np.where(P.z < h, RHO_G * (h - P.z), 0.0)
+    F, M, M5 = (pr.sample(m) for pr in m.probes)
+    zk = (np.arange(10) + 0.5) * D0  # the column's wet centres
+    assert M == pytest.approx(D0 * np.sum(RHO_G * (h - zk) * zk), rel=1e-12)
+    assert M == pytest.approx(RHO_G * h ** 3 / 6.0, rel=0.01)  # the midpoint rule of the linear profile's moment
+    assert M5 == pytest.approx(M - 0.05 * F, rel=1e-12)  # the axis moved up by 5 cm
+    assert m.probes[1].units == "N m m-1" and m.probes[2].attrs["about_z_m"] == 0.05
+    assert m.probes[1].attrs["about_z_m"] == 0.0  # default: z_min_m
+    with pytest.raises(ValidationError, match=r"probes\[1\].about_z_m = 0.5 must be inside the domain"):
+        _tank(_force(0.6, "-x"), {**mom, "about_z_m": 0.5})

@@ -12,7 +12,8 @@ a margin (regression guard, not a target).  For the record: the same tank 0.4 m 
 gave 0.979-0.981, i.e. just outside 2 % (the d0/2 offset alone is 1.7 % there); hence h/d0 = 50 for the case.
 The right wall's face force (a wall_force probe added here; passive, so the run is the case's own) reads 0.9772
 of rho g h^2 / 2 (std 0.0052) on 2026-12-22, against 0.980 from the d0/2 offset alone; asserted within 4 %, twice
-the pressure's 2 % since F goes as h^2.
+the pressure's 2 % since F goes as h^2.  Its moment about the floor (a wall_moment probe) against rho g h^3 / 6:
+0.9658 (std 0.0079) on 2026-12-23 against 0.970 from the d0/2 offset alone; asserted within 6 % (M goes as h^3).
 """
 
 from __future__ import annotations
@@ -25,7 +26,7 @@ import pytest
 from coupling.scene import load_scene
 from mps.kernels.kinds import FLUID
 from mps.model import MPSModel
-from mps.options import WallForceProbe
+from mps.options import WallForceProbe, WallMomentProbe
 
 CASE = Path(__file__).resolve().parents[2] / "cases" / "hydrostatic_tank.yaml"
 NOISE_GUARD = 0.012  # measured 0.0027-0.0033 (and 0.015-0.036 with the earlier AMG solver) -> margin
@@ -38,7 +39,9 @@ def run():
     # a force probe on the right wall's face (passive: the run is the case's own)
     face = WallForceProbe(kind="wall_force", name="F_right", x_m=nf.domain.x_max_m, z_min_m=nf.domain.z_min_m,
                           z_max_m=nf.domain.z_max_m, water_side="-x")
-    nf = nf.model_copy(update={"probes": [*nf.probes, face]})
+    moment = WallMomentProbe(kind="wall_moment", name="M_right", x_m=nf.domain.x_max_m, z_min_m=nf.domain.z_min_m,
+                             z_max_m=nf.domain.z_max_m, water_side="-x")  # about the floor
+    nf = nf.model_copy(update={"probes": [*nf.probes, face, moment]})
     m = MPSModel(nf)
     n0 = int(np.count_nonzero(m.particles.kind == FLUID))
     while m.t < m.t_end:
@@ -86,17 +89,29 @@ def test_still_surface(run):
     assert np.abs(eta).max() < m.d0
 
 
+def _wall_load(run, var: str, power: int, what: str, tol: float) -> None:
+    """The right wall's face load ``var`` against rho g h^power / power! over the last second (power 2: the force
+    rho g h^2 / 2; power 3: its moment about the floor rho g h^3 / 6), within ``tol``."""
+    nf, m, _ = run
+    ds = m.probes_dataset()
+    h = nf.fluid_regions[0].box_m[3]
+    ref = nf.fluid.density_kg_m3 * nf.fluid.gravity_m_s2 * h ** power / (2.0 if power == 2 else 6.0)
+    last = ds[var].where(ds.time >= m.t - 1.0, drop=True).values / ref
+    mean, std = float(last.mean()), float(last.std())
+    print(f"\nhydrostatic tank: right-wall {what} over the last second: mean {mean:.4f}, std {std:.4f} "
+          f"(d0/2 offset predicts {(1 - m.d0 / (2 * h)) ** power:.4f})")
+    assert last.size > 100
+    assert abs(mean - 1.0) <= tol
+
+
 def test_wall_force_within_four_percent(run):
     """The horizontal force on the right wall's face (mps/probes.WallForce) against rho g h^2 / 2 over the last
     second.  F goes as h^2, so the issue's 2 % on a pressure is 4 % on the force; the d0/2 offset of the top row
     alone predicts (1 - d0/(2h))^2 = 0.980."""
-    nf, m, _ = run
-    ds = m.probes_dataset()
-    h = nf.fluid_regions[0].box_m[3]
-    f_ref = nf.fluid.density_kg_m3 * nf.fluid.gravity_m_s2 * h * h / 2.0
-    last = ds.F_right.where(ds.time >= m.t - 1.0, drop=True).values / f_ref
-    mean, std = float(last.mean()), float(last.std())
-    print(f"\nhydrostatic tank: right-wall force / (rho g h^2 / 2) over the last second: mean {mean:.4f}, std {std:.4f} "
-          f"(d0/2 offset predicts {(1 - m.d0 / (2 * h)) ** 2:.4f})")
-    assert last.size > 100
-    assert abs(mean - 1.0) <= 0.04
+    _wall_load(run, "F_right", 2, "force / (rho g h^2 / 2)", 0.04)
+
+
+def test_wall_moment_within_six_percent(run):
+    """The moment about the floor of the right wall's face force (mps/probes.WallMoment) against rho g h^3 / 6
+    over the last second; M goes as h^3, so 6 %; the d0/2 offset alone predicts (1 - d0/(2h))^3."""
+    _wall_load(run, "M_right", 3, "moment about the floor / (rho g h^3 / 6)", 0.06)
