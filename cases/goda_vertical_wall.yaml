@@ -55,6 +55,13 @@
 #   2026-12-18 evening, the pressure stage at r_k (numerics.pressure_stage_theta = 0, the default since; README):
 #   q at the crest 7.25e-3 m3/s/m (95 % 6.94e-3 ... 7.50e-3, 4 of 4 waves), 1.37 x EurOtop, 1.82 x Goda; apron end
 #   6.4e-3.  The wave now reaches the wall with less loss, and the simulated q moves further above both formulas.
+#   2026-12-23, VOLUME MAKE-UP on (near_field.wavemaker.volume_make_up: q_crest, this case's setting since; the
+#   paddle pushes in what overtops, mps/wavemaker.py): without it the 101 particles lost over the crest lower the
+#   water in front of the wall by 1.0 cm in 11 s, half the effective freeboard (mean gauge level at the wall over
+#   t = 8 ... 11.2 s -12.4 mm against -2.4 mm before the waves; with it -1.0 mm).  q at the crest 9.4e-3 m3/s/m
+#   (95 % 7.3e-3 ... 1.2e-2, 4 of 4 waves): 1.78 x EurOtop 2018 (above its 90 % band 1.8e-3 ... 8.8e-3) and 2.35 x
+#   Goda 2009, against 6.9e-3 (1.31 x, inside the band) without; apron end 7.4e-3.  The paddle drifted 0.156 m
+#   forward (room 0.25 m).  Wall force: per-wave peaks' wave part 0.220 kN/m, 1.08 of Goda 2000 (0.91 without).
 #
 # dt: the default dt_max 1e-3 s.  At 2 / 2.5 / 3.9 / 4 ms (2026-12-21) three of four runs lost a fluid particle
 # under the retreating paddle's foot (t = 8.5 / 3.9 / 3.0 s); with the paddle guard since (README "Time step")
@@ -103,6 +110,7 @@ near_field:
     still_water_level_m: 0.28
     max_back_m: 0.25
     max_forward_m: 0.25
+    volume_make_up: q_crest   # the sea replaces the overtopped water (mps/wavemaker.py)
   outflows:
     - name: behind_apron
       region: {box_m: [4.3, 4.8, -0.3, 1.6]}
@@ -112,8 +120,9 @@ near_field:
     - {kind: overtopping, name: q_crest, x_m: 3.9, crest_z_m: 0.29}
     - {kind: overtopping, name: q_apron_end, x_m: 4.3, crest_z_m: 0.29}
     - {kind: wall_force, name: F_wall, x_m: 3.9, z_min_m: 0.12, z_max_m: 0.305}   # N/m on the seawall face
-      # (2026-12-23, flume-nest report DIR --freeboard 0.025 --skip 4.8: wave part of the per-wave peaks 0.186 kN/m,
-      # 0.91 of Goda's (2000) 0.2045 kN/m at H_D = H = 0.128 m, T = 1.6 s; the largest 0.220 kN/m, 1.08)
+      # (2026-12-23, flume-nest report DIR --freeboard 0.025 --skip 4.8, before the volume make-up: wave part of the
+      # per-wave peaks 0.186 kN/m, 0.91 of Goda's (2000) 0.2045 kN/m at H_D = H = 0.128 m, T = 1.6 s; the largest
+      # 0.220 kN/m, 1.08; with the make-up 0.220 / 0.255 kN/m, 1.08 / 1.25)
     - {kind: wall_moment, name: M_wall, x_m: 3.9, z_min_m: 0.12, z_max_m: 0.305, about_z_m: 0.13}   # N m/m about the heel
     - {kind: gauge, name: g_paddle, x_m: 0.3, still_water_level_m: 0.28}
     - {kind: gauge, name: g_1L, x_m: 1.9, still_water_level_m: 0.28}

@@ -74,6 +74,13 @@
 #   a coefficient 0.011 +- 0.0045, i.e. +-40 % at one sigma, and 8 waves).  The wall force sharpens with
 #   resolution: per-wave peaks 206 against 175 kN/m, largest 286 against 216 (wave part 1.08 against 0.73 of
 #   Goda 2000).
+#   2026-12-23, VOLUME MAKE-UP on (near_field.wavemaker.volume_make_up: q_crest, this case's setting since; the
+#   paddle pushes in what overtops, mps/wavemaker.py): q_crest 9.4e-2 m3/s/m (95 % 3.3e-2 ... 1.7e-1, 6 of 8 waves;
+#   0.47 of EurOtop, inside its 90 % band 6.7e-2 ... 3.3e-1; 0.77 of Goda) against 9.6e-2 without: the ~7 m3/m
+#   lost over the crest in 90 s (7.5 cm of level over the 48 m, against Rc = 1.5 m) moves q by less than one
+#   window's scatter here.  The paddle drifted 1.19 m forward; it touched its room in 343 steps (320 without, the
+#   absorption's).  Wall force: largest wave part 174 kN/m (0.93 of Goda 2000), per-wave peaks 114 (0.61);
+#   moment about the heel: largest 386 kN m/m (0.73 of Goda's 528), per-wave 264 (0.50).
 #
 # Run time (end to end, `flume-nest run cases/harbour.yaml --out DIR` or benchmarks/nest_harbour.py): idle box,
 # 2026-12-16: 132.5 s (far field 1.1 s, coupler 0.05 s, near field 130.7 s for 15 007 steps, 2.9e5 fluid
@@ -122,6 +129,7 @@ near_field:
     still_water_level_m: 5.4
     max_back_m: 5.0
     max_forward_m: 6.0
+    volume_make_up: q_crest   # the sea replaces the overtopped water (mps/wavemaker.py)
   outflows:
     - name: drainage_weir
       region: {box_m: [63.0, 66.0, -2.0, 26.0]}

@@ -56,6 +56,7 @@ near_field:
     still_water_level_m: 5.4
     max_back_m: 6.5
     max_forward_m: 6.5
+    volume_make_up: q_crest   # the sea replaces the overtopped water (mps/wavemaker.py)
   outflows:
     - name: drainage_weir
       region: {box_m: [63.0, 66.0, -2.0, 26.0]}

@@ -368,6 +368,13 @@ class Wavemaker(_Strict):
                                 "zero (default: 5 mean periods of the stroke's target elevation)")
     absorption_gauge_offset_m: float = Field(
         0.0, ge=0, description="gauge for absorption at this distance in front of the paddle face [m]")
+    volume_make_up: str | None = Field(
+        None, description="name of an overtopping probe: the paddle drifts forward to push in the volume that has "
+                          "crossed it (the sea replaces the overtopped water, so the still-water level in front "
+                          "of the structure does not sink); off when absent")
+    volume_make_up_time_s: float | None = Field(
+        None, gt=0, description="lag tau_m [s] of the make-up drift (default: one mean period of the stroke's "
+                                "target elevation)")
 
 
 class NearField(_Strict):
@@ -418,6 +425,12 @@ class NearField(_Strict):
                 v = getattr(p, attr, None)
                 if v is not None and not lo <= v <= hi:
                     raise ValueError(f"probes[{k}].{attr} = {v} must be inside the domain ({lo} … {hi} m)")
+        wm = self.wavemaker
+        if wm is not None and wm.volume_make_up is not None:
+            kinds = {p.name: p.kind for p in self.probes}
+            if kinds.get(wm.volume_make_up) != "overtopping":
+                raise ValueError(f"wavemaker.volume_make_up = '{wm.volume_make_up}' must name an overtopping probe "
+                                 f"(overtopping probes: {', '.join(n for n, k in kinds.items() if k == 'overtopping') or 'none'})")
         inflow_names = set()
         for k, f in enumerate(self.inflows):
             if f.name in inflow_names:

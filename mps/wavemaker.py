@@ -26,6 +26,19 @@ re-reflected.  Two guards keep the corrected paddle inside its room (``max_back_
 * X + X_c is clipped to the room, layer by layer the most restrictive one setting the limit; the clipped
   steps are counted (``saturated_steps``, written to probes.nc attributes) so a run that leans on the
   limit says so.
+
+Volume make-up (``volume_make_up: <overtopping probe>``): the far field that drives the paddle has no structure,
+so its section carries no net flux towards the wall, and every particle that overtops the crest is lost to the
+water in front of it: in the seed case 101 particles (1 cm of level over the 3.9 m flume, half its effective
+freeboard) in 11 s, in the harbour 7.5 cm in 90 s.  The sea replaces that water.  With the make-up every layer
+gets a uniform forward drift X_m that follows the volume V(t) the probe has counted past its crest line, spread
+over the paddle's depth, through a first-order lag (one mean period of the target elevation by default,
+``volume_make_up_time_s``):
+
+    dX_m/dt = (V(t) / h - X_m) / tau_m,
+
+so the paddle pushes in the overtopped volume (its mean velocity is q / h) without a jolt for each particle.  X_m
+is clipped to the room with X and X_c (counted in ``saturated_steps``).
 """
 
 from __future__ import annotations
@@ -56,6 +69,11 @@ class MovingWall:
         self.err_mean = 0.0
         self.x_corr_range = [0.0, 0.0]
         self.tau = opt.absorption_drift_time_s
+        self.make_up = opt.volume_make_up  # overtopping probe name, or None
+        self.tau_m = opt.volume_make_up_time_s
+        self._make_up_probe = None
+        self.x_make = 0.0
+        self.x_make_max = 0.0
         self._X_placed = 0.0  # displacement the paddle stands at (it starts at rest, X = 0)
         self._X_new = None
         if opt.stroke_file is not None:
@@ -81,6 +99,8 @@ class MovingWall:
             self.layer = np.abs(self.z_rest[:, None] - zl[None, :]).argmin(axis=1)
             if self.tau is None:
                 self.tau = 5.0 * mean_period(self.t, self.eta_target)
+            if self.tau_m is None:
+                self.tau_m = mean_period(self.t, self.eta_target)
             self.vmax = float(np.abs(self.V).max()) if self.V.size else 0.0
         # the paddle's lattice rows for kernels/paddle_guard.py: per row its face and back columns at rest and
         # its layer (a row's particles share their rest height, so their layer)
@@ -112,6 +132,8 @@ class MovingWall:
         X = (1 - a) * self.X[j] + a * self.X[j + 1]
         V = (1 - a) * self.V[j] + a * self.V[j + 1]
         P = self._model_particles
+        if self.make_up is not None:
+            X, V = self._make_up(t, X, V)
         if self.absorb:
             target = (1 - a) * self.eta_target[j] + a * self.eta_target[j + 1]
             dt = t - self._t_last
@@ -141,6 +163,21 @@ class MovingWall:
         self._X_new = X
         self._X_placed = X_now
         self._V_now = V
+
+    def _make_up(self, t: float, X: np.ndarray, V: np.ndarray):
+        """The volume make-up drift X_m (module docstring), added to every layer's X and V."""
+        if self._make_up_probe is None:
+            self._make_up_probe = next(p for p in self._model.probes if p.name == self.make_up)
+        dt = t - self._t_last
+        x_new = self.x_make + (self._make_up_probe.volume / self.depth - self.x_make) * min(dt / self.tau_m, 1.0)
+        lo, hi = self.room[0] - X.min(), self.room[1] - X.max()
+        if x_new < lo or x_new > hi:
+            x_new = min(max(x_new, lo), hi)
+            self.saturated_steps += 1
+        u = (x_new - self.x_make) / dt if dt > 0 else 0.0
+        self.x_make = x_new
+        self.x_make_max = max(self.x_make_max, x_new)
+        return X + x_new, V + u
 
     def place(self) -> None:
         """Put the paddle at the displacement of the last ``move`` (after a pressure stage at theta < 1)."""

@@ -17,7 +17,7 @@ def test_absorption_velocity_sign_and_size():
     assert absorption_velocity(0.0, 0.01, 0.4, 9.81) > 0
 
 
-def _model(tmp_path, absorption):
+def _model(tmp_path, absorption, **wavemaker):
     t = np.linspace(0.0, 1.0, 201)
     X = 0.01 * np.sin(2 * np.pi * t)[:, None]
     V = (0.02 * np.pi * np.cos(2 * np.pi * t))[:, None]
@@ -29,7 +29,9 @@ def _model(tmp_path, absorption):
         fluid_regions=[dict(box_m=[0.0, 0.4, 0.0, 0.1])],
         walls=[dict(box_m=[-0.2, 0.5, -0.06, 0.0]), dict(box_m=[0.4, 0.46, -0.06, 0.3])],
         wavemaker=dict(region=dict(box_m=[-0.06, 0.0, 0.0, 0.3]), still_water_level_m=0.1, max_back_m=0.03,
-                       max_forward_m=0.03, stroke_file=str(tmp_path / "s.nc"), absorption=absorption)))
+                       max_forward_m=0.03, stroke_file=str(tmp_path / "s.nc"), absorption=absorption,
+                       **wavemaker),
+        probes=[dict(kind="overtopping", name="q", x_m=0.3, crest_z_m=0.2)]))
     return MPSModel(opt)
 
 
@@ -132,3 +134,38 @@ def test_bed_under_a_thick_paddle_is_wall_not_dummy():
     P = build_particles(opt)
     under = (P.moving == 0) & (P.x > -0.1) & (P.x < 0.0) & (P.z > -0.04)
     assert under.sum() == 10 and np.all(P.kind[under] == WALL)  # the top two bed rows under 5 paddle columns
+
+
+def test_volume_make_up_follows_the_counted_volume(tmp_path):
+    """volume_make_up: the paddle drifts forward by V / h through a first-order lag (mps/wavemaker.py)."""
+    m = _model(tmp_path, absorption=False, volume_make_up="q", volume_make_up_time_s=0.01)
+    wm, P = m.wavemaker, m.particles
+    pr = next(p for p in m.probes if p.name == "q")
+    assert wm.depth == pytest.approx(0.1)  # SWL above the floor (no h in the stroke file)
+    pr.volume = 0.001  # m3/m counted past the crest -> the paddle owes 0.01 m of stroke
+    x_rest = wm.x_rest.copy()
+    x_prev = 0.0
+    for k in range(1, 51):
+        t = k * 1e-3
+        wm.move(t)
+        expected = x_prev + (0.01 - x_prev) * 0.1  # dt / tau_m = 0.1
+        assert wm.x_make == pytest.approx(expected, rel=1e-12)
+        x_prev = expected
+        idx = wm._indices(P)
+        X = np.interp(t, wm.t, wm.X[:, 0])  # the stroke file's X, linear in time
+        np.testing.assert_allclose(P.x[idx] - x_rest, X + wm.x_make, atol=1e-12)
+    assert wm.x_make == pytest.approx(0.01 * (1 - 0.9 ** 50), rel=1e-12)
+    # the room still holds: a volume owing more than the room clips and counts
+    pr.volume = 0.01
+    wm.move(0.051)
+    assert wm.x_make <= 0.03 - 0.01 * np.sin(2 * np.pi * 0.051) + 1e-12
+    pr.volume, before = 0.01, wm.saturated_steps
+    for k in range(52, 80):
+        wm.move(k * 1e-3)
+    assert wm.saturated_steps > before
+
+
+def test_volume_make_up_needs_an_overtopping_probe(tmp_path):
+    with pytest.raises(ValueError, match="wavemaker.volume_make_up = 'nope' must name an overtopping probe "
+                                         r"\(overtopping probes: q\)"):
+        _model(tmp_path, absorption=False, volume_make_up="nope")
