@@ -629,6 +629,7 @@ class MPSModel:
         if wm is not None and wm.make_up is not None and wm.t is not None:
             ds.attrs["volume_make_up_time_s"] = wm.tau_m
             ds.attrs["volume_make_up_m"], ds.attrs["volume_make_up_max_m"] = wm.x_make, wm.x_make_max
+            ds.attrs["volume_make_up_flat_room_m"] = wm.make_up_room
             ds.attrs["paddle_saturated_steps"] = wm.saturated_steps
         return {"probes.nc": ds}
 

@@ -38,7 +38,9 @@ over the paddle's depth, through a first-order lag (one mean period of the targe
     dX_m/dt = (V(t) / h - X_m) / tau_m,
 
 so the paddle pushes in the overtopped volume (its mean velocity is q / h) without a jolt for each particle.  X_m
-is clipped to the room with X and X_c (counted in ``saturated_steps``).
+is clipped to the room with X and X_c (counted in ``saturated_steps``), and to the flat bed in front of the paddle
+(:func:`_flat_room`: the face stays a spacing short of the first fixed particle at the height of its rows, e.g. a
+sloping bed's first step; never pulling the stroke back): over a rising bed the paddle squeezes water through it.
 """
 
 from __future__ import annotations
@@ -47,6 +49,7 @@ import numpy as np
 import xarray as xr
 
 from .errors import Diverged
+from .kernels.kinds import FLUID
 
 
 class MovingWall:
@@ -74,6 +77,9 @@ class MovingWall:
         self._make_up_probe = None
         self.x_make = 0.0
         self.x_make_max = 0.0
+        self.make_up_room = np.inf
+        if self.make_up is not None:
+            self.make_up_room = _flat_room(P, self.idx, model.d0)
         self._X_placed = 0.0  # displacement the paddle stands at (it starts at rest, X = 0)
         self._X_new = None
         if opt.stroke_file is not None:
@@ -170,7 +176,8 @@ class MovingWall:
             self._make_up_probe = next(p for p in self._model.probes if p.name == self.make_up)
         dt = t - self._t_last
         x_new = self.x_make + (self._make_up_probe.volume / self.depth - self.x_make) * min(dt / self.tau_m, 1.0)
-        lo, hi = self.room[0] - X.min(), self.room[1] - X.max()
+        lo = self.room[0] - X.min()
+        hi = max(min(self.room[1], self.make_up_room) - X.max(), 0.0)  # the drift never pulls the stroke back
         if x_new < lo or x_new > hi:
             x_new = min(max(x_new, lo), hi)
             self.saturated_steps += 1
@@ -213,6 +220,18 @@ class MovingWall:
             pos[P.pid] = np.arange(P.n)
             self.idx = pos[self.pid]
         return self.idx
+
+
+def _flat_room(P, idx, d0: float) -> float:
+    """How far [m] the paddle may drift forward before its face comes within d0 of a fixed wall particle at the
+    height of its rows, e.g. where a sloping bed's staircase steps up above the paddle's bottom row (a paddle
+    driven over it squeezes water through the bed: the low-crest case lost a particle so at 0.32 m of forward
+    travel over its 1/20 slope)."""
+    face = float(P.x[idx].max())
+    z_lo = float(P.z[idx].min()) - 0.5 * d0
+    z_hi = float(P.z[idx].max()) + 0.5 * d0
+    fixed = (P.kind != FLUID) & (P.moving == 0) & (P.x > face) & (P.z > z_lo) & (P.z < z_hi)
+    return float(P.x[fixed].min() - face - d0) if fixed.any() else np.inf
 
 
 def mean_period(t: np.ndarray, eta: np.ndarray, fallback: float = 10.0) -> float:

@@ -17,7 +17,7 @@ def test_absorption_velocity_sign_and_size():
     assert absorption_velocity(0.0, 0.01, 0.4, 9.81) > 0
 
 
-def _model(tmp_path, absorption, **wavemaker):
+def _model(tmp_path, absorption, extra_walls=(), **wavemaker):
     t = np.linspace(0.0, 1.0, 201)
     X = 0.01 * np.sin(2 * np.pi * t)[:, None]
     V = (0.02 * np.pi * np.cos(2 * np.pi * t))[:, None]
@@ -27,7 +27,7 @@ def _model(tmp_path, absorption, **wavemaker):
         duration_s=0.05, particle_spacing_m=0.01,
         domain=dict(x_min_m=-0.03, x_max_m=0.4, z_min_m=0.0, z_max_m=0.3),
         fluid_regions=[dict(box_m=[0.0, 0.4, 0.0, 0.1])],
-        walls=[dict(box_m=[-0.2, 0.5, -0.06, 0.0]), dict(box_m=[0.4, 0.46, -0.06, 0.3])],
+        walls=[dict(box_m=[-0.2, 0.5, -0.06, 0.0]), dict(box_m=[0.4, 0.46, -0.06, 0.3]), *extra_walls],
         wavemaker=dict(region=dict(box_m=[-0.06, 0.0, 0.0, 0.3]), still_water_level_m=0.1, max_back_m=0.03,
                        max_forward_m=0.03, stroke_file=str(tmp_path / "s.nc"), absorption=absorption,
                        **wavemaker),
@@ -169,3 +169,20 @@ def test_volume_make_up_needs_an_overtopping_probe(tmp_path):
     with pytest.raises(ValueError, match="wavemaker.volume_make_up = 'nope' must name an overtopping probe "
                                          r"\(overtopping probes: q\)"):
         _model(tmp_path, absorption=False, volume_make_up="nope")
+
+
+def test_volume_make_up_stops_short_of_a_bed_step(tmp_path):
+    """The make-up drift keeps the face a spacing short of the first fixed particle at the paddle's height (a
+    sloping bed's first step): over a rising bed the paddle would squeeze water through it."""
+    m = _model(tmp_path, absorption=False, volume_make_up="q", volume_make_up_time_s=1e-3)
+    assert m.wavemaker.make_up_room == pytest.approx(0.40)  # the right wall: 0.405 - (-0.005) - 0.01
+    m = _model(tmp_path, absorption=False, extra_walls=[dict(box_m=[0.02, 0.4, 0.0, 0.01])],  # a one-row step
+               volume_make_up="q", volume_make_up_time_s=1e-3)
+    wm = m.wavemaker
+    assert wm.make_up_room == pytest.approx(0.02)  # 0.025 - (-0.005) - 0.01
+    next(p for p in m.probes if p.name == "q").volume = 0.01  # owes 0.1 m, far more than the flat room
+    for k in range(1, 40):
+        wm.move(k * 1e-3)
+        X = np.interp(k * 1e-3, wm.t, wm.X[:, 0])
+        assert wm.x_make <= max(0.02 - X, 0.0) + 1e-12
+    assert wm.x_make > 0 and wm.saturated_steps > 0
