@@ -58,6 +58,14 @@
 #   2026-12-22 (Courant 0.4, the default since 12-21 night; `pytest -m long tests/validation/test_nest_low_crest.py`,
 #   both cases in 4.4 min on two workers): into the channel 9.1e-3 m3/s/m (95 % 5.8e-3 ... 1.2e-2, 4/4; drain 176
 #   particles), over the crest 9.5e-3 (1.26 of EurOtop, 1.58 of Goda), beyond the channel 0; ran through.
+#   2026-12-23, VOLUME MAKE-UP on (near_field.wavemaker.volume_make_up: q_crest, this case's setting since; the
+#   paddle pushes in what overtops, mps/wavemaker.py): the 174 particles drained in 15 s lower the water in front
+#   of the caisson by ~2.9 cm over the 3.8 m (Rc = 5 cm); with the make-up (clipped at the flat bed's 0.25 m in
+#   550 steps: the 1/20 slope starts at the paddle; unclipped the run lost a particle through the bed at 0.32 m of
+#   travel) q into the channel 1.09e-2 m3/s/m against 9.9e-3 without, over the crest 1.08e-2 against 9.7e-3 (both
+#   4/4 waves; `flume-nest sweep cases/low_crest_seawall.yaml --out D --vary
+#   near_field.wavemaker.volume_make_up=null,q_crest`), beyond the channel 0; mean gauge level over t = 10 ...
+#   15.2 s -23 ... -32 mm against -31 ... -41 mm without (-3 ... -5 mm before the waves).
 # Expected run time: 15 200 near-field steps (dt = 1e-3 s); measured 8.1 min end to end (far field ~3 s) while the
 # box ran at load ~18 on 2 cores (this job got 44 % of a core, 209 s CPU); idle estimate 2-3.5 min.
 # Fine run (not done): particle_spacing_m 0.0125 (lattice-aligned, ~6 000 fluid particles; ~4-8x the cost).
@@ -110,6 +118,7 @@ near_field:
     still_water_level_m: 0.45
     max_back_m: 0.4
     max_forward_m: 0.4
+    volume_make_up: q_crest   # the sea replaces the overtopped water (mps/wavemaker.py)
   outflows:
     - name: channel_drain
       region: {box_m: [2.8, 3.2, 0.35, 0.4]}

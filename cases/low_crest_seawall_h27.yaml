@@ -33,6 +33,10 @@
 #   2026-12-22 (Courant 0.4, the default since 12-21 night; `pytest -m long tests/validation/test_nest_low_crest.py`):
 #   into the channel 4.1e-3 m3/s/m (95 % 3.6e-3 ... 5.8e-3, 4/4; drain 158 particles), over the crest 3.3e-3 (0.22
 #   of EurOtop, 0.24 of Goda), beyond 0; ran through -- case 2 still below case 1, as before.
+#   2026-12-23, VOLUME MAKE-UP on (as in case 1, read its header): q into the channel 7.5e-3 m3/s/m against 4.1e-3
+#   without, over the crest 7.3e-3 against 3.4e-3 (both 4/4 waves; drain 215 / 159 particles; the drift clipped at
+#   the flat bed's 0.25 m in 1 320 steps), beyond the channel 0: still below case 1, the paddle's wave deficit above
+#   stands.
 # Run time: 15 200 near-field steps; measured 10.2 min at load ~15 on 2 cores (35 % of a core, 215 s CPU); idle
 # estimate 2-4 min.
 name: low_crest_seawall_h27
@@ -84,6 +88,7 @@ near_field:
     still_water_level_m: 0.45
     max_back_m: 0.4
     max_forward_m: 0.4
+    volume_make_up: q_crest   # the sea replaces the overtopped water (mps/wavemaker.py)
   outflows:
     - name: channel_drain
       region: {box_m: [2.8, 3.2, 0.35, 0.4]}
