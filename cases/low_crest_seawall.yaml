@@ -65,7 +65,9 @@
 #   travel) q into the channel 1.09e-2 m3/s/m against 9.9e-3 without, over the crest 1.08e-2 against 9.7e-3 (both
 #   4/4 waves; `flume-nest sweep cases/low_crest_seawall.yaml --out D --vary
 #   near_field.wavemaker.volume_make_up=null,q_crest`), beyond the channel 0; mean gauge level over t = 10 ...
-#   15.2 s -23 ... -32 mm against -31 ... -41 mm without (-3 ... -5 mm before the waves).
+#   15.2 s -23 ... -32 mm against -31 ... -41 mm without (-3 ... -5 mm before the waves).  With the absorption's
+#   forward correction also stopped at the flat bed (the same evening, mps/wavemaker.py): into the channel 1.02e-2,
+#   over the crest 1.01e-2 (4/4; drain 196 particles; the paddle clipped in 661 steps), beyond 0.
 # Expected run time: 15 200 near-field steps (dt = 1e-3 s); measured 8.1 min end to end (far field ~3 s) while the
 # box ran at load ~18 on 2 cores (this job got 44 % of a core, 209 s CPU); idle estimate 2-3.5 min.
 # Fine run (not done): particle_spacing_m 0.0125 (lattice-aligned, ~6 000 fluid particles; ~4-8x the cost).

@@ -3,7 +3,8 @@
 # dimensions are assumed), regular waves T = 1.9 s with offshore height H0 = 27.0 cm.  The seed: the channel
 # receives an order of magnitude more than in case 1 and ~2/3 of that again reaches the hinterland.
 # Differences from case 1: source height 0.204 m (tuned: H = 0.250 m measured on the uniform 0.65 m part against
-# H0 x Ks = 0.249 m), and NO active absorption (nest.absorption: false), because with it the run stopped: at
+# H0 x Ks = 0.249 m).  Active absorption is ON again since 2026-12-23 (below); until then it was off
+# (nest.absorption: false), because with it the run stopped: at
 # t = 12.8 s water surging up the paddle face read as a surplus in front of the paddle (the absorption measures the
 # highest fluid particle in a strip at the face; g_paddle showed 0.55 m above SWL at t = 12.2 s), the correction
 # pulled the paddle back 0.6 m within 0.5 s (stroke minimum -0.26 m, room 0.4 m) and the water followed it out of
@@ -37,6 +38,15 @@
 #   without, over the crest 7.3e-3 against 3.4e-3 (both 4/4 waves; drain 215 / 159 particles; the drift clipped at
 #   the flat bed's 0.25 m in 1 320 steps), beyond the channel 0: still below case 1, the paddle's wave deficit above
 #   stands.
+#   2026-12-23, ABSORPTION back on with the make-up.  With absorption alone the escape of old came back as a particle
+#   through the 1/20 bed at x = 0.275 m, t = 11.8 s: the correction had pushed the paddle forward past the slope's
+#   first step (x = 0.25 m).  Since then the paddle's forward corrections (absorption, make-up) stop one spacing
+#   short of it (mps/wavemaker.py _flat_room; clipped in 2 401 steps here), and the run goes through.  Over the
+#   crest 1.36e-2 m3/s/m (95 % 1.33e-2 ... 1.79e-2, 4/4; 0.91 of EurOtop's 1.5e-2), into the channel 1.38e-2
+#   (drain 281 particles), **beyond the channel 1.3e-3** (4/4 waves reach the hinterland).  So case 2 now receives
+#   more than case 1 (1.02e-2 the same evening) and some of it reaches the hinterland, as the seed describes,
+#   though not its order of magnitude or 2/3.  The waves are no longer lost at the paddle: H = 0.303 m one
+#   wavelength on, against 0.18 m without absorption (the section's 0.232 m plus the caisson's reflection).
 # Run time: 15 200 near-field steps; measured 10.2 min at load ~15 on 2 cores (35 % of a core, 215 s CPU); idle
 # estimate 2-4 min.
 name: low_crest_seawall_h27
@@ -65,7 +75,7 @@ nest:
   wavemaker: flexible
   t_start_s: 12.0
   ramp_s: 1.9
-  absorption: false
+  absorption: true   # back on since 2026-12-23: the forward corrections stop at the flat bed (header)
 near_field:
   duration_s: 15.2
   particle_spacing_m: 0.025

@@ -23,9 +23,10 @@ re-reflected.  Two guards keep the corrected paddle inside its room (``max_back_
   correction would follow for ever) bleeds back to zero; tau = ``absorption_drift_time_s`` or, by default,
   5 mean periods of the target elevation (its mean zero-up-crossing period), so waves are absorbed and
   only the slow drift is given back;
-* X + X_c is clipped to the room, layer by layer the most restrictive one setting the limit; the clipped
-  steps are counted (``saturated_steps``, written to probes.nc attributes) so a run that leans on the
-  limit says so.
+* X + X_c is clipped to the room, layer by layer the most restrictive one setting the limit, and a forward X_c
+  to the flat bed in front of the paddle (:func:`_flat_room`; the H0 = 27 cm low-crest case with absorption lost a
+  particle through its 1/20 bed at x = 0.275 m without this clip); the clipped steps are counted
+  (``saturated_steps``, written to probes.nc attributes) so a run that leans on the limit says so.
 
 Volume make-up (``volume_make_up: <overtopping probe>``): the far field that drives the paddle has no structure,
 so its section carries no net flux towards the wall, and every particle that overtops the crest is lost to the
@@ -77,8 +78,8 @@ class MovingWall:
         self._make_up_probe = None
         self.x_make = 0.0
         self.x_make_max = 0.0
-        self.make_up_room = np.inf
-        if self.make_up is not None:
+        self.make_up_room = np.inf  # flat bed in front of the paddle, for the corrections (absorption, make-up)
+        if self.make_up is not None or self.absorb:
             self.make_up_room = _flat_room(P, self.idx, model.d0)
         self._X_placed = 0.0  # displacement the paddle stands at (it starts at rest, X = 0)
         self._X_new = None
@@ -150,8 +151,10 @@ class MovingWall:
             u_c = absorption_velocity(err - self.err_mean, 0.0, self.depth,
                                       self._model.opt.fluid.gravity_m_s2) - self.x_corr / self.tau
             x_new = self.x_corr + u_c * dt
-            # the corrected paddle stays inside its room (every layer: X_k + X_c within it)
-            lo, hi = self.room[0] - X.min(), self.room[1] - X.max()
+            # the corrected paddle stays inside its room (every layer: X_k + X_c within it), and a forward
+            # correction over the flat bed in front of it (a rising bed: water squeezed through, see _flat_room)
+            lo = self.room[0] - X.min()
+            hi = min(self.room[1] - X.max(), max(self.make_up_room - X.max(), 0.0))
             if x_new < lo or x_new > hi:
                 x_new = min(max(x_new, lo), hi)
                 self.saturated_steps += 1
@@ -223,7 +226,7 @@ class MovingWall:
 
 
 def _flat_room(P, idx, d0: float) -> float:
-    """How far [m] the paddle may drift forward before its face comes within d0 of a fixed wall particle at the
+    """How far [m] the paddle's corrections (absorption, volume make-up) may take it forward before its face comes within d0 of a fixed wall particle at the
     height of its rows, e.g. where a sloping bed's staircase steps up above the paddle's bottom row (a paddle
     driven over it squeezes water through the bed: the low-crest case lost a particle so at 0.32 m of forward
     travel over its 1/20 slope)."""

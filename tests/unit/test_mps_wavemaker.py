@@ -186,3 +186,18 @@ def test_volume_make_up_stops_short_of_a_bed_step(tmp_path):
         X = np.interp(k * 1e-3, wm.t, wm.X[:, 0])
         assert wm.x_make <= max(0.02 - X, 0.0) + 1e-12
     assert wm.x_make > 0 and wm.saturated_steps > 0
+
+
+def test_absorption_stops_short_of_a_bed_step(tmp_path):
+    """A persistent deficit at the face pushes the corrected paddle forward: over the flat bed only (a one-row
+    step 0.025 m in front of it leaves 0.02 m), and never pulling the stroke back."""
+    m = _model(tmp_path, absorption=True, extra_walls=[dict(box_m=[0.02, 0.4, 0.0, 0.01])])
+    wm = m.wavemaker
+    assert wm.make_up_room == pytest.approx(0.02)
+    wm._measure_eta = lambda P: -0.05  # 5 cm of deficit for ever: u_c = +0.5 m/s
+    for k in range(200):
+        t = 1e-3 * (k + 1)
+        wm.move(t)
+        X = np.interp(t, wm.t, wm.X[:, 0])
+        assert wm.x_corr <= max(0.02 - X, 0.0) + 1e-12
+    assert wm.saturated_steps > 100 and wm.x_corr_range[1] > 0.005
