@@ -15,9 +15,10 @@
 # Expected cost: ~15x the default's steps (225 000 at dt ~ 4e-3 s) on 4x the particles, i.e. ~60x the default's
 # 358 s of CPU: about 6 CPU hours, 3-6 h of wall time on 2 idle cores (estimate, not measured).
 # Volume make-up on (2026-12-23, as in cases/harbour.yaml): over 900 s at q ~ 0.1 m3/s/m the paddle owes ~17 m of
-# drift, far beyond its room, so it saturates after the first ~180 s and the level then sinks again (~1 m by the end
-# over the 48 m, against Rc = 1.5 m): a 900 s record needs the overtopped water returned some other way (an
-# inflow); not built.  The paddle's forward corrections stop at the flat bed, here 3.0 m (the staircase's first step
+# drift, far beyond its room (3.0 m of flat bed: 16 m3/m), so it saturates after the first ~160 s and the level
+# then sinks again, by ~1.5 m at the end over the 48 m (74 m3/m), against Rc = 1.5 m: a 900 s record needs the
+# overtopped water returned some other way (the drained water recycled into an inflow seaward, as cases/weir.yaml
+# recycles its nappe); not built, so this case's q would fall over the record.  The paddle's forward corrections stop at the flat bed, here 3.0 m (the staircase's first step
 # at d0 = 0.15 m), before the 6.5 m room.
 name: harbour_fine
 description: Production resolution (d0 = 0.15 m, ~100 waves) of the prototype harbour seawall transect, 12 m offshore, 1/40 foreshore, vertical seawall at h = 4.2 m with Rc = 1.5 m, apron and drainage weir; JONSWAP Hm0 = 2.5 m, Tp = 9 s
