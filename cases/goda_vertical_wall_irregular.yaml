@@ -27,7 +27,18 @@
 # (3.95e-3 at the pooled toe Hm0 0.110 m, T_m-1,0 1.61 s) and 0.75 of Goda 2009 (2.74e-3); q_apron_end 1.99e-3.
 # The regular case sits at 1.47 of EurOtop (the formulas fed H = H1/3 = Hm0, Goda's laboratory practice): the
 # gap between the two is in the waves, not in one realisation.
-# Run time: 15-22 min end to end on 2 cores (2 numba threads) for the 80 s (22 min on 2026-12-19).
+# 2026-12-23, the water the near field loses (README "Volume make-up"): 367 particles left over the weir in the 80 s
+# (0.15 m3/m, 3.8 cm of level over the 3.9 m, twice the effective freeboard); the mean gauge level at the wall over
+# t = 4.8-20 / 20-40 / 40-60 / 60-80 s is -4.4 / -10.7 / -15.9 / -23.2 mm and q_crest over the same windows 1.6 /
+# 2.9 / 2.0 / 1.6e-3 m3/s/m (whole window 2.06e-3, 0.56 of EurOtop: this realisation, the paddle's forward
+# corrections now stopped at the flat bed's 0.3 m, never clipped).  So part of the gap to the regular case is the
+# sinking level.  The volume make-up does NOT help here, so it is off in this case: the 0.54 m of drift it would
+# need is more than the 0.3 m of flat bed in front of the paddle (the 1/30 slope's first step), it saturates after
+# ~35 s (level -3 / -4 mm until then, -13 mm by the end) and then takes the absorber's forward room (clipped in
+# 21 584 steps): q_crest 1.56e-3 (2.3e-3 over the first 35 s).  A long irregular record needs the drained water
+# returned through a seaward inflow; not built.
+# Run time: 15-22 min end to end on 2 cores (2 numba threads) for the 80 s (22 min on 2026-12-19; 8.5 min on the
+# idle box of 2026-12-23).
 #   flume-nest report DIR --freeboard 0.025 --skip 4.8
 #
 name: goda_vertical_wall_irregular
