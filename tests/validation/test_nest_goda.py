@@ -28,7 +28,10 @@ since): q at the crest 7.25e-3 m3/s/m (95 % 6.94e-3 ... 7.50e-3, 4 of 4 waves), 
 2026-12-21 evening (neighbour list reused while it holds, PPE row sums in four partial sums: round-off-level
 changes, another realisation): q at the crest 7.75e-3 m3/s/m (95 % 7.13e-3 ... 8.38e-3, 4 of 4 waves), sim/EurOtop
 1.47, sim/Goda 1.94 -- 7 % above the 12-18 evening run, within two of the 4 % run-to-run standard deviation
-measured on 12-18.
+measured on 12-18.  2026-12-23: 6.94e-3 (sim/EurOtop 1.31) without, and 9.38e-3 m3/s/m (95 % 7.25e-3 ... 1.21e-2,
+4 of 4 waves; sim/EurOtop 1.78, above EurOtop's 90 % band 1.78e-3 ... 8.80e-3; sim/Goda 2.35) with the volume
+make-up the case sets since (near_field.wavemaker.volume_make_up: the paddle pushes in what overtops, so the
+level in front of the wall does not sink by the 1 cm the 11 s would lose; README "Volume make-up").
 """
 
 from __future__ import annotations
