@@ -152,6 +152,8 @@ def _add_force(d, scale):
     t = ds["time"].values
     ds["F_wall"] = ("time", scale * (1000.0 + 400.0 * np.cos(2 * np.pi * t / 1.6)),
                     dict(units="N m-1", z_min_m=0.0, z_max_m=0.175))
+    ds["M_wall"] = ("time", scale * (50.0 + 20.0 * np.cos(2 * np.pi * t / 1.6)),
+                    dict(units="N m m-1", z_min_m=0.0, z_max_m=0.175, about_z_m=0.0))
     ds.to_netcdf(f, mode="w")
 
 
@@ -161,7 +163,9 @@ def test_wall_forces_pooled(tmp_path):
     _add_force(a, 1.0)
     _add_force(b, 2.0)
     A, B = analyse_run(a), analyse_run(b)
-    (f,) = pool_wall_forces([A, B])
+    f, fm = pool_wall_forces([A, B])
+    assert not f["moment"] and fm["moment"] and fm["probe"] == "M_wall"
+    assert fm["static_theory"] == pytest.approx(1000.0 * 9.81 * SWL ** 3 / 6.0, rel=1e-12)  # about the bed z = 0
     sa = wall_force_stats(A.t_nf, A.probes["F_wall"].values, A.t_skip, A.wave_T)
     sb = wall_force_stats(B.t_nf, B.probes["F_wall"].values, B.t_skip, B.wave_T)
     assert f["mean"] == pytest.approx((sa["mean"] * sa["samples"] + sb["mean"] * sb["samples"])
@@ -172,7 +176,7 @@ def test_wall_forces_pooled(tmp_path):
     # Goda's design force: none without the pooled H and T, at them with them (both members: the same span)
     assert f["goda_force"] is None and f["static"] == pytest.approx(A.forces["F_wall"]["static"], rel=1e-12)
     (pr,) = pool([A, B])
-    (fg,) = pool_wall_forces([A, B], pr["H_used"], pr["T_used"])
+    fg, fgm = pool_wall_forces([A, B], pr["H_used"], pr["T_used"])
     gp = goda_wall_pressure(pr["H_used"], pr["T_used"], A.h_toe, pr["slope"], 1000.0)
     assert fg["goda_force"] == pytest.approx(gp.force(0.0 - SWL, 0.175 - SWL), rel=1e-12)
     _sweep_table(tmp_path, ["ok", "ok"])
@@ -180,3 +184,5 @@ def test_wall_forces_pooled(tmp_path):
     assert tmp_path / "report" / "forces.csv" in files
     md = (tmp_path / "report" / "summary.md").read_text()
     assert "Wall forces per unit width, members pooled" in md and "| F_wall |" in md and "m001" in md
+    assert "Wall moments per unit width" in md and "| M_wall |" in md
+    assert fgm["goda_force"] == pytest.approx(gp.moment(0.0 - SWL, 0.175 - SWL, 0.0 - SWL), rel=1e-12)
