@@ -80,7 +80,9 @@
 #   lost over the crest in 90 s (7.5 cm of level over the 48 m, against Rc = 1.5 m) moves q by less than one
 #   window's scatter here.  The paddle drifted 1.19 m forward; it touched its room in 343 steps (320 without, the
 #   absorption's).  Wall force: largest wave part 174 kN/m (0.93 of Goda 2000), per-wave peaks 114 (0.61);
-#   moment about the heel: largest 386 kN m/m (0.73 of Goda's 528), per-wave 264 (0.50).
+#   moment about the heel: largest 386 kN m/m (0.73 of Goda's 528), per-wave 264 (0.50).  The eight seeds again
+#   with it (same sweep recipe, 11.5 min): pooled q_crest 9.3e-2 m3/s/m (95 % 6.2e-2 ... 1.27e-1, 39 of 58 waves),
+#   0.56 of EurOtop (inside its 90 % band 5.7e-2 ... 2.8e-1), 0.98 of Goda 2009 (12-22 without: 9.2e-2, 0.55, 0.97).
 #
 # Run time (end to end, `flume-nest run cases/harbour.yaml --out DIR` or benchmarks/nest_harbour.py): idle box,
 # 2026-12-16: 132.5 s (far field 1.1 s, coupler 0.05 s, near field 130.7 s for 15 007 steps, 2.9e5 fluid
