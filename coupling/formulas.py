@@ -336,29 +336,26 @@ class GodaWallPressure:
         z = np.asarray(zeta, float)
         return np.interp(z, [-self.h_m, 0.0, self.eta_star_m], [self.p2_Pa, self.p1_Pa, 0.0], left=0.0, right=0.0)
 
-    def force(self, zeta_low: float, zeta_high: float) -> float:
-        """Horizontal force [N/m] of the profile over ``zeta_low`` ... ``zeta_high`` (e.g. the bed to the crest):
-        exact, the profile being linear between its break points."""
+    def _integral(self, zeta_low: float, zeta_high: float, lever) -> float:
+        """Integral of p(zeta) lever(zeta) over ``zeta_low`` ... ``zeta_high`` clipped to the profile: Simpson's
+        rule on each linear piece, exact for a lever of degree <= 1 (the integrand is then at most quadratic)."""
         pts = np.array([-self.h_m, 0.0, self.eta_star_m], float)
         lo, hi = max(zeta_low, -self.h_m), min(zeta_high, self.eta_star_m)
         if hi <= lo:
             return 0.0
         z = np.unique(np.concatenate([[lo, hi], pts[(pts > lo) & (pts < hi)]]))
-        p = self.pressure(z)
-        return float(np.sum(0.5 * (p[1:] + p[:-1]) * np.diff(z)))
+        f0, f1, fm = (self.pressure(v) * lever(v) for v in (z[:-1], z[1:], 0.5 * (z[1:] + z[:-1])))
+        return float(np.sum((f0 + 4.0 * fm + f1) * np.diff(z) / 6.0))
+
+    def force(self, zeta_low: float, zeta_high: float) -> float:
+        """Horizontal force [N/m] of the profile over ``zeta_low`` ... ``zeta_high`` (e.g. the bed to the crest),
+        exact."""
+        return self._integral(zeta_low, zeta_high, lambda z: 1.0)
 
     def moment(self, zeta_low: float, zeta_high: float, zeta_axis: float) -> float:
         """Moment [N m/m] about the height ``zeta_axis`` of the profile over ``zeta_low`` ... ``zeta_high``:
-        integral of p (zeta - zeta_axis), exact (Simpson's rule on each linear piece, whose integrand is
-        quadratic)."""
-        pts = np.array([-self.h_m, 0.0, self.eta_star_m], float)
-        lo, hi = max(zeta_low, -self.h_m), min(zeta_high, self.eta_star_m)
-        if hi <= lo:
-            return 0.0
-        z = np.unique(np.concatenate([[lo, hi], pts[(pts > lo) & (pts < hi)]]))
-        zm = 0.5 * (z[1:] + z[:-1])
-        f0, f1, fm = (self.pressure(v) * (v - zeta_axis) for v in (z[:-1], z[1:], zm))
-        return float(np.sum((f0 + 4.0 * fm + f1) * np.diff(z) / 6.0))
+        integral of p (zeta - zeta_axis), exact."""
+        return self._integral(zeta_low, zeta_high, lambda z: z - zeta_axis)
 
 
 def goda_wall_pressure(H13_m: float, T_s: float, h_m: float, seabed_slope: float, rho_kg_m3: float = 1025.0,
