@@ -78,9 +78,9 @@ class MovingWall:
         self._make_up_probe = None
         self.x_make = 0.0
         self.x_make_max = 0.0
-        self.make_up_room = np.inf  # flat bed in front of the paddle, for the corrections (absorption, make-up)
+        self.flat_room = np.inf  # flat bed in front of the paddle, for the corrections (absorption, make-up)
         if self.make_up is not None or self.absorb:
-            self.make_up_room = _flat_room(P, self.idx, model.d0)
+            self.flat_room = _flat_room(P, self.idx, model.d0)
         self._X_placed = 0.0  # displacement the paddle stands at (it starts at rest, X = 0)
         self._X_new = None
         if opt.stroke_file is not None:
@@ -150,14 +150,7 @@ class MovingWall:
             self.err_mean += (err - self.err_mean) * min(dt / self.tau, 1.0)
             u_c = absorption_velocity(err - self.err_mean, 0.0, self.depth,
                                       self._model.opt.fluid.gravity_m_s2) - self.x_corr / self.tau
-            x_new = self.x_corr + u_c * dt
-            # the corrected paddle stays inside its room (every layer: X_k + X_c within it), and a forward
-            # correction over the flat bed in front of it (a rising bed: water squeezed through, see _flat_room)
-            lo = self.room[0] - X.min()
-            hi = min(self.room[1] - X.max(), max(self.make_up_room - X.max(), 0.0))
-            if x_new < lo or x_new > hi:
-                x_new = min(max(x_new, lo), hi)
-                self.saturated_steps += 1
+            x_new = self._clip_correction(self.x_corr + u_c * dt, X)
             self.u_corr = (x_new - self.x_corr) / dt if dt > 0 else 0.0
             self.x_corr = x_new
             self.x_corr_range = [min(self.x_corr_range[0], x_new), max(self.x_corr_range[1], x_new)]
@@ -173,17 +166,24 @@ class MovingWall:
         self._X_placed = X_now
         self._V_now = V
 
+    def _clip_correction(self, x: float, X: np.ndarray) -> float:
+        """A uniform correction x (absorption, make-up) added to the layers' X, clipped so that every layer stays
+        inside the room, and forward only over the flat bed in front of the paddle (:func:`_flat_room`; the
+        limit never pulls X itself back); a clipped step is counted in ``saturated_steps``."""
+        lo = self.room[0] - X.min()
+        hi = max(min(self.room[1], self.flat_room) - X.max(), 0.0)
+        if x < lo or x > hi:
+            self.saturated_steps += 1
+            return min(max(x, lo), hi)
+        return x
+
     def _make_up(self, t: float, X: np.ndarray, V: np.ndarray):
         """The volume make-up drift X_m (module docstring), added to every layer's X and V."""
         if self._make_up_probe is None:
             self._make_up_probe = next(p for p in self._model.probes if p.name == self.make_up)
         dt = t - self._t_last
-        x_new = self.x_make + (self._make_up_probe.volume / self.depth - self.x_make) * min(dt / self.tau_m, 1.0)
-        lo = self.room[0] - X.min()
-        hi = max(min(self.room[1], self.make_up_room) - X.max(), 0.0)  # the drift never pulls the stroke back
-        if x_new < lo or x_new > hi:
-            x_new = min(max(x_new, lo), hi)
-            self.saturated_steps += 1
+        x_new = self._clip_correction(
+            self.x_make + (self._make_up_probe.volume / self.depth - self.x_make) * min(dt / self.tau_m, 1.0), X)
         u = (x_new - self.x_make) / dt if dt > 0 else 0.0
         self.x_make = x_new
         self.x_make_max = max(self.x_make_max, x_new)

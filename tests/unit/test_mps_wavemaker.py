@@ -175,11 +175,11 @@ def test_volume_make_up_stops_short_of_a_bed_step(tmp_path):
     """The make-up drift keeps the face a spacing short of the first fixed particle at the paddle's height (a
     sloping bed's first step): over a rising bed the paddle would squeeze water through it."""
     m = _model(tmp_path, absorption=False, volume_make_up="q", volume_make_up_time_s=1e-3)
-    assert m.wavemaker.make_up_room == pytest.approx(0.40)  # the right wall: 0.405 - (-0.005) - 0.01
+    assert m.wavemaker.flat_room == pytest.approx(0.40)  # the right wall: 0.405 - (-0.005) - 0.01
     m = _model(tmp_path, absorption=False, extra_walls=[dict(box_m=[0.02, 0.4, 0.0, 0.01])],  # a one-row step
                volume_make_up="q", volume_make_up_time_s=1e-3)
     wm = m.wavemaker
-    assert wm.make_up_room == pytest.approx(0.02)  # 0.025 - (-0.005) - 0.01
+    assert wm.flat_room == pytest.approx(0.02)  # 0.025 - (-0.005) - 0.01
     next(p for p in m.probes if p.name == "q").volume = 0.01  # owes 0.1 m, far more than the flat room
     for k in range(1, 40):
         wm.move(k * 1e-3)
@@ -193,7 +193,7 @@ def test_absorption_stops_short_of_a_bed_step(tmp_path):
     step 0.025 m in front of it leaves 0.02 m), and never pulling the stroke back."""
     m = _model(tmp_path, absorption=True, extra_walls=[dict(box_m=[0.02, 0.4, 0.0, 0.01])])
     wm = m.wavemaker
-    assert wm.make_up_room == pytest.approx(0.02)
+    assert wm.flat_room == pytest.approx(0.02)
     wm._measure_eta = lambda P: -0.05  # 5 cm of deficit for ever: u_c = +0.5 m/s
     for k in range(200):
         t = 1e-3 * (k + 1)
