@@ -217,6 +217,11 @@ def _save_figure(fig, path: Path, written: list) -> None:
     written.append(path)
 
 
+#: the columns of :func:`_formula_cells`, in its order (the run's and the sweep's summary.csv)
+FORMULA_COLUMNS = ["q_eurotop_m3_s_m", "eurotop_branch", "q_goda2009_m3_s_m", "ratio_sim_eurotop", "ratio_sim_goda",
+                   "q_eurotop_5pct_m3_s_m", "q_eurotop_95pct_m3_s_m"]
+
+
 def _formula_cells(q, eurotop, goda) -> list:
     """The table's formula columns for a simulated rate q: EurOtop q, its branch, Goda q, sim/EurOtop, sim/Goda."""
     def ratio(f):
@@ -378,8 +383,8 @@ def wall_force_design(attrs: dict, swl: float | None, rho: float, g: float, d0: 
     * ``goda_force``: Goda's (2000) design wave force on the span (``goda``: the coupling.formulas.GodaWallPressure
       at H as H1/3, or as the regular height, T, the toe depth h and the seabed slope).
 
-    Entries are None where an input is missing."""
-    out = dict(static=None, static_theory=None, goda=None, goda_force=None)
+    Entries are None where an input is missing; ``moment`` repeats the flag."""
+    out = dict(static=None, static_theory=None, goda=None, goda_force=None, moment=moment)
     z0, z1 = attrs.get("z_min_m"), attrs.get("z_max_m")
     if swl is None or z0 is None or z1 is None:
         return out
@@ -426,12 +431,11 @@ def pool_wall_forces(analyses: list, H: float | None = None, T: float | None = N
         peaks = np.concatenate([x["peaks"] for x in st])
         k = int(np.argmax([x["max"] for x in st]))
         a0 = analyses[0]
-        mom = _is_moment(a0.probes[name])
         design = wall_force_design(a0.probes[name].attrs, _swl(a0.scene), *_rho_g_d0(a0.scene), H, T, a0.h_toe,
-                                   _mean_slope(analyses), _is_regular(a0.basis), moment=mom)
+                                   _mean_slope(analyses), _is_regular(a0.basis), moment=_is_moment(a0.probes[name]))
         out.append(dict(probe=name, mean=float(np.dot(n, [x["mean"] for x in st]) / n.sum()), max=st[k]["max"],
                         max_member=analyses[k].out_dir.name, t_max=st[k]["t_max"], waves=int(peaks.size),
-                        mean_wave_peak=float(peaks.mean()) if peaks.size else float("nan"), moment=mom, **design))
+                        mean_wave_peak=float(peaks.mean()) if peaks.size else float("nan"), **design))
     return out
 
 
@@ -546,8 +550,7 @@ def analyse_run(out_dir: str | Path, *, toe: str | None = None, freeboard_m: flo
         rows.append(dict(counter=c, rate=rate, Rc=Rc, eurotop=eo, goda=gd))
     forces = {v: {**wall_force_stats(t_nf, probes[v].values, t_skip, wave_T),
                   **wall_force_design(probes[v].attrs, swl, *_rho_g_d0(scene), H_used, T_used, h_toe, slope,
-                                      _is_regular(basis), moment=_is_moment(probes[v])),
-                  "moment": _is_moment(probes[v])}
+                                      _is_regular(basis), moment=_is_moment(probes[v]))}
               for v in probes.data_vars if probes[v].attrs.get("units") in (FORCE_UNITS, MOMENT_UNITS)}
     cost = [c for c in (run_cost("far field", far_probes), run_cost("near field", probes)) if c is not None]
     return RunAnalysis(out_dir, scene, probes, far_probes, gauges, t_nf, t_end, t0, toe_name, Hm0, Tm10, basis,
@@ -726,9 +729,7 @@ def write_run_report(A: RunAnalysis) -> list[Path]:
     # ---- table
     hdr = ["counter", "Hm0_toe_m", "Tm10_toe_s", "wave_basis", "H_formula_m", "T_formula_s",
            "toe_depth_m", "seabed_slope", "freeboard_Rc_m",
-           "q_sim_m3_s_m", "q_sim_low", "q_sim_high", "waves", "overtopping_waves",
-           "q_eurotop_m3_s_m", "eurotop_branch", "q_goda2009_m3_s_m", "ratio_sim_eurotop", "ratio_sim_goda",
-           "q_eurotop_5pct_m3_s_m", "q_eurotop_95pct_m3_s_m"]
+           "q_sim_m3_s_m", "q_sim_low", "q_sim_high", "waves", "overtopping_waves", *FORMULA_COLUMNS]
     table = []
     for r in rows:
         rt, eo, gd = r["rate"], r["eurotop"], r["goda"]
@@ -964,8 +965,7 @@ def make_sweep_report(sweep_dir: str | Path, **kw) -> list[Path]:
 
     hdr = ["member", "counter", "Hm0_toe_m", "Tm10_toe_s", "H_formula_m", "T_formula_s", "toe_depth_m",
            "seabed_slope", "freeboard_Rc_m", "q_sim_m3_s_m", "q_sim_low", "q_sim_high", "waves", "overtopping_waves",
-           "q_eurotop_m3_s_m", "eurotop_branch", "q_goda2009_m3_s_m", "ratio_sim_eurotop", "ratio_sim_goda",
-           "q_eurotop_5pct_m3_s_m", "q_eurotop_95pct_m3_s_m"]
+           *FORMULA_COLUMNS]
 
     table = []
     for pr in pooled:
@@ -1000,8 +1000,8 @@ def make_sweep_report(sweep_dir: str | Path, **kw) -> list[Path]:
     if forces:
         _write_csv(rdir / "forces.csv", ["probe", "quantity", "mean_N_m", "max_N_m", "max_member", "t_max_s",
                                         "mean_wave_peak_N_m", *FORCE_DESIGN_COLUMNS, "waves"],
-                   [[f["probe"], _quantity(f), *_force_cells(f)[:2], f["max_member"], *_force_cells(f)[2:],
-                     f["waves"]] for f in forces], written)
+                   [[f["probe"], _quantity(f), *c[:2], f["max_member"], *c[2:], f["waves"]]
+                    for f, c in ((f, _force_cells(f)) for f in forces)], written)
         lines += _load_tables([(f["probe"], f) for f in forces], True,
                               "Wall forces per unit width, members pooled (wall_force probes over each member's q "
                               "window; Goda at the pooled H and T):")
