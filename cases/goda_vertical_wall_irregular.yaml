@@ -36,7 +36,15 @@
 # need is more than the 0.3 m of flat bed in front of the paddle (the 1/30 slope's first step), it saturates after
 # ~35 s (level -3 / -4 mm until then, -13 mm by the end) and then takes the absorber's forward room (clipped in
 # 21 584 steps): q_crest 1.56e-3 (2.3e-3 over the first 35 s).  A long irregular record needs the drained water
-# returned through a seaward inflow; not built.
+# returned through a seaward inflow.
+# Return pump (2026-12-23 late, the case's setting since; README "Return pump"): the water the two outflows remove
+# comes back up through a 0.4 m opening in the bed at x = 0.4 ... 0.8 m (beyond the paddle's 0.3 m of flat bed),
+# with a time constant of 5 s (~3 Tp).  Seed 1, `flume-nest run` + the report above: mean gauge level at the wall
+# over the same four windows -3.2 / -4.9 / -2.3 / -0.5 mm (against -4.4 ... -23.2 mm without); 512 particles left
+# over the weir, 460 came back (at most 0.026 m3/m in the line, 6.7 mm of level); q_crest 2.87e-3 m3/s/m (95 %
+# 2.11e-3 ... 3.50e-3, 43 of 49 waves) = 0.78 of EurOtop 2018 (3.7e-3, inside its 90 % band 1.25e-3 ... 6.2e-3)
+# and 1.06 of Goda 2009 (2.71e-3), against 2.06e-3 (0.56 / 0.76) with the level sinking; q_apron_end 2.72e-3.
+# 604 s of near field (80 000 steps, 2 100 fluid particles).
 # Run time: 15-22 min end to end on 2 cores (2 numba threads) for the 80 s (22 min on 2026-12-19; 8.5 min on the
 # idle box of 2026-12-23).
 #   flume-nest report DIR --freeboard 0.025 --skip 4.8
@@ -82,6 +90,9 @@ near_field:
     still_water_level_m: 0.28
     max_back_m: 0.35
     max_forward_m: 0.35
+  inflows:   # return pump: the water the outflows removed comes back up through the bed, beyond the paddle's reach
+    - {name: return_line, region: {box_m: [0.4, 0.8, -0.2, 0.02]}, direction: "+z",
+       return_from: [behind_apron, above_domain], return_time_s: 5.0}
   outflows:
     - name: behind_apron
       region: {box_m: [4.3, 4.8, -0.3, 1.6]}

@@ -14,12 +14,16 @@
 #   flume-nest run cases/harbour_fine.yaml --out DIR && flume-nest report DIR --freeboard 1.5
 # Expected cost: ~15x the default's steps (225 000 at dt ~ 4e-3 s) on 4x the particles, i.e. ~60x the default's
 # 358 s of CPU: about 6 CPU hours, 3-6 h of wall time on 2 idle cores (estimate, not measured).
-# Volume make-up on (2026-12-23, as in cases/harbour.yaml): over 900 s at q ~ 0.1 m3/s/m the paddle owes ~17 m of
-# drift, far beyond its room (3.0 m of flat bed: 16 m3/m), so it saturates after the first ~160 s and the level
-# then sinks again, by ~1.5 m at the end over the 48 m (74 m3/m), against Rc = 1.5 m: a 900 s record needs the
-# overtopped water returned some other way (the drained water recycled into an inflow seaward, as cases/weir.yaml
-# recycles its nappe); not built, so this case's q would fall over the record.  The paddle's forward corrections stop at the flat bed, here 3.0 m (the staircase's first step
-# at d0 = 0.15 m), before the 6.5 m room.
+# The water that overtops: over 900 s at q ~ 0.1 m3/s/m ~90 m3/m leave over the weir, far more than the volume make-up
+# (mps/wavemaker.py) can return (3.0 m of flat bed in front of the paddle at d0 = 0.15 m: 16 m3/m; the level would
+# sink by ~1.5 m over the record).  So (2026-12-23 late) this case returns the drained water with a return pump
+# (README "Return pump"): it comes back up through a 2.4 m opening in the bed at x = 6.9 ... 9.3 m, beyond the
+# paddle's reach, with a time constant of 20 s (~2 mean periods; ~2 m3/m in the line at q = 0.1, 4 cm of level).
+# And the near field starts with a 6.6 m flat shelf at the section's depth (5.4 m) before the far field's 1/40
+# foreshore (everything behind it 6.6 m further on than in cases/harbour.yaml): the drift-corrected stroke reaches
+# +5.34 m, and on the foreshore the bed's first step at d0 = 0.15 m would be 3 m from the paddle (a paddle driven
+# over a rising bed squeezes water through it).  The shelf is not in the far field: 6.6 m of flat bed at 5.4 m
+# depth, a tenth of a mean wavelength, adds ~1 s of travel.
 name: harbour_fine
 description: Production resolution (d0 = 0.15 m, ~100 waves) of the prototype harbour seawall transect, 12 m offshore, 1/40 foreshore, vertical seawall at h = 4.2 m with Rc = 1.5 m, apron and drainage weir; JONSWAP Hm0 = 2.5 m, Tp = 9 s
 far_field:
@@ -50,31 +54,36 @@ nest:
 near_field:
   duration_s: 900.0
   particle_spacing_m: 0.15
-  domain: {x_min_m: -7.5, x_max_m: 64.0, z_min_m: 0.0, z_max_m: 25.0}
+  # a 6.6 m flat shelf at the section's depth in front of the paddle (not in the far field), then the far field's
+  # 1/40 foreshore: the paddle's stroke (+5.34 m) stays over a flat bed (header)
+  domain: {x_min_m: -7.5, x_max_m: 70.6, z_min_m: 0.0, z_max_m: 25.0}
   fluid_regions:
-    - polygon_m: [[0.0, 0.0], [48.0, 1.2], [48.0, 5.4], [0.0, 5.4]]
+    - polygon_m: [[0.0, 0.0], [6.6, 0.0], [54.6, 1.2], [54.6, 5.4], [0.0, 5.4]]
   walls:
-    - polygon_m: [[-8.5, -1.5], [48.0, -1.5], [48.0, 1.2], [0.0, 0.0], [-8.5, 0.0]]
-    - box_m: [48.0, 51.0, -1.5, 6.9]
-    - box_m: [51.0, 63.0, -1.5, 6.6]
+    - polygon_m: [[-8.5, -1.5], [54.6, -1.5], [54.6, 1.2], [6.6, 0.0], [-8.5, 0.0]]
+    - box_m: [54.6, 57.6, -1.5, 6.9]
+    - box_m: [57.6, 69.6, -1.5, 6.6]
   wavemaker:
     region: {box_m: [-0.6, 0.0, 0.0, 10.8]}
     still_water_level_m: 5.4
     max_back_m: 6.5
     max_forward_m: 6.5
-    volume_make_up: q_crest   # the sea replaces the overtopped water (mps/wavemaker.py)
+  inflows:   # return pump: the drained water comes back up through the shelf, beyond the paddle's reach
+    - {name: return_line, region: {box_m: [6.9, 9.3, -1.5, 0.0]}, direction: "+z",
+       return_from: [drainage_weir, above_domain], return_time_s: 20.0}
   outflows:
     - name: drainage_weir
-      region: {box_m: [63.0, 66.0, -2.0, 26.0]}
+      region: {box_m: [69.6, 72.6, -2.0, 26.0]}
     - name: above_domain
-      region: {box_m: [-9.0, 66.0, 25.0, 30.0]}
+      region: {box_m: [-9.0, 72.6, 25.0, 30.0]}
   probes:
-    - {kind: overtopping, name: q_crest, x_m: 48.0, crest_z_m: 6.825}
-    - {kind: overtopping, name: q_apron_end, x_m: 63.0, crest_z_m: 6.525}
-    - {kind: wall_force, name: F_wall, x_m: 48.0, z_min_m: 1.2, z_max_m: 6.9}   # N/m on the seawall face
+    - {kind: overtopping, name: q_crest, x_m: 54.6, crest_z_m: 6.825}
+    - {kind: overtopping, name: q_apron_end, x_m: 69.6, crest_z_m: 6.525}
+    - {kind: wall_force, name: F_wall, x_m: 54.6, z_min_m: 1.2, z_max_m: 6.9}   # N/m on the seawall face
+    - {kind: wall_moment, name: M_wall, x_m: 54.6, z_min_m: 1.2, z_max_m: 6.9}   # N m/m about the wall's heel
     - {kind: gauge, name: g_paddle, x_m: 5.0, still_water_level_m: 5.4}
-    - {kind: gauge, name: g_mid, x_m: 24.0, still_water_level_m: 5.4}
-    - {kind: gauge, name: g_wall, x_m: 47.0, still_water_level_m: 5.4}
+    - {kind: gauge, name: g_mid, x_m: 30.6, still_water_level_m: 5.4}
+    - {kind: gauge, name: g_wall, x_m: 53.6, still_water_level_m: 5.4}
     - {kind: count, name: n_fluid}
   numerics: {dt_max_s: 0.004}
   probe_interval_s: 0.05

@@ -13,8 +13,8 @@ solid region (wall or wavemaker) at depth delta (distance to the nearest lattice
 Fluid particles fill the fluid regions outside every solid.  Non-dummy particles are stored first (they are
 the pressure unknowns), dummies after.
 
-Inflow blocks (options.Inflow, seed §2.3.3): the ``wall_layers`` lattice columns of an inflow's duct nearest its
-opening; column k (k = 0 at the opening) is surface wall if (k + 1) d0 < r_e of the gradient (the depth rule
+Inflow blocks (options.Inflow, seed §2.3.3): the ``wall_layers`` lattice columns (rows, for an opening in a bed)
+of an inflow's duct nearest its opening; column k (k = 0 at the opening) is surface wall if (k + 1) d0 < r_e of the gradient (the depth rule
 above for a flat face), dummy otherwise.  The whole duct box is solid for the fluid and for the depth of fixed
 walls (the block only ever moves towards the opening), and it replaces any fixed wall it overlaps, so a duct can
 be cut through a thick wall.  ``moving`` codes: 0 fixed, 1 wavemaker, ``INFLOW_CODE + k`` the k-th inflow.
@@ -166,8 +166,8 @@ def build_particles(opt: NearField) -> Particles:
     block_col = np.full(len(pts), -1, np.int64)
     for k, f in enumerate(opt.inflows):
         duct = _inside(pts, [f.region], tol)
-        sign = 1.0 if f.direction == "+x" else -1.0
-        col = np.floor(sign * (f.opening_x_m() - pts[:, 0]) / d0 + 1e-9).astype(np.int64)
+        along = pts[:, 0] if f.axis == "x" else pts[:, 1]
+        col = np.floor(f.sign * (f.opening_m() - along) / d0 + 1e-9).astype(np.int64)
         blk = duct & (col >= 0) & (col < nl)
         in_duct |= duct
         block_code[blk] = INFLOW_CODE + k

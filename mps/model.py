@@ -276,6 +276,7 @@ class MPSModel:
         self.removed = {o.name: 0 for o in opt.outflows}
         by_name = {w.name: w for w in self.inflows}
         self.recycle = {o.name: by_name[o.recycle_to] for o in opt.outflows if o.recycle_to is not None}
+        self.pumps = [w for w in self.inflows if w.return_from is not None]
         self._ledger: list[list[int]] = []
         self.probes = _probes.build_probes(opt.probes, self)
         self.crossing_probes = [pr for pr in self.probes if hasattr(pr, "update")]
@@ -535,6 +536,8 @@ class MPSModel:
                 self.n_active = int(np.count_nonzero(P.kind != DUMMY))
                 self._invalidate_list()
                 self.solver.invalidate()
+            for w in self.pumps:  # return pumps: q over the next step from what their outflows removed
+                w.pump(self.d0 * self.d0 * sum(self.removed[o] for o in w.return_from))
         if self.outflows or self.inflows:
             n_fluid = int(np.count_nonzero(P.kind == FLUID))
             expected = self.n_fluid0 + self.inflow_count() - sum(self.removed.values())
@@ -615,6 +618,11 @@ class MPSModel:
         for w in self.inflows:
             ds.attrs[f"created_by_inflow_{w.name}"] = w.created
             ds.attrs[f"recycled_ids_inflow_{w.name}"] = w.reused_ids
+        for w in self.pumps:
+            ds.attrs[f"return_pump_{w.name}_from"] = ", ".join(w.return_from)
+            ds.attrs[f"return_pump_{w.name}_time_s"] = w.return_time
+            ds.attrs[f"return_pump_{w.name}_returned_m2"] = w.h_open * w.S
+            ds.attrs[f"return_pump_{w.name}_owed_max_m2"] = w.owed_max
         if self.p_floor is not None:
             ds.attrs["tension_floor_Pa"], ds.attrs["tension_floor_hits"] = self.p_floor, self.tension_floor_hits
         if self.wall_guard is not None:

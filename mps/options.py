@@ -301,28 +301,48 @@ class Inflow(_Strict):
     turns into fluid; a new row is added at the back so the block never runs out.
 
     ``region`` is a box ``[x_min, x_max, z_min, z_max]``: the duct behind the opening.  The opening line is
-    its downstream face (x = x_max for ``direction: +x``, x = x_min for ``-x``), the opening spans its
-    z range; h_open = (number of lattice rows in that z range) d0, so every crossed row brings exactly
+    its downstream face (x = x_max for ``direction: +x``, x = x_min for ``-x``; z = z_max for ``+z``, an
+    opening in a bed, z = z_min for ``-z``), the opening spans the box across that direction;
+    h_open = (number of lattice rows or columns across the opening) d0, so every crossed row brings exactly
     q dt / d0^2 particles on average.  The block is the ``wall_layers`` rows nearest the opening (surface
-    wall rows first, dummies behind); the duct must be closed above and below by ``walls`` (or by the
-    domain's floor) so no fluid touches the block's sides.  The flow rate is a constant, a list of
-    ``[t_s, q_m2_s]`` pairs or a two-column text file (t [s], q [m^2/s]; ``#`` comments, commas or
-    blanks), interpolated linearly in time and held constant outside its range."""
+    wall rows first, dummies behind); the duct must be closed on both sides by ``walls`` (or by the
+    domain's floor) so no fluid touches the block's sides.
+
+    The flow rate is one of: a constant, a list of ``[t_s, q_m2_s]`` pairs or a two-column text file (t [s],
+    q [m^2/s]; ``#`` comments, commas or blanks), interpolated linearly in time and held constant outside its
+    range; or ``return_from``, a **return pump** (a laboratory flume's return line): the inflow gives back the
+    water that the named outflows removed, with the time constant ``return_time_s``,
+
+        q(t_n) = max(V_removed(t_n) - V_returned(t_n), 0) / return_time_s,   held over the step n -> n+1,
+
+    V_removed = d0^2 x (particles those outflows removed), V_returned = h_open S (what the block pushed in).
+    A steady removal q_o is returned at q_o with q_o x return_time_s in the line (mps.inflow)."""
 
     name: str
     region: Region = Field(..., description="box_m of the duct behind the opening [m]")
-    direction: Literal["+x", "-x"] = Field(..., description="direction the water enters the domain")
+    direction: Literal["+x", "-x", "+z", "-z"] = Field(..., description="direction the water enters the domain")
     flow_rate_m2_s: float | list[tuple[float, float]] | None = Field(
         None, description="q [m^2/s per unit width]: a constant or [[t_s, q_m2_s], ...]")
     flow_rate_file: FilePath | None = Field(None, description="two-column file t [s], q [m^2/s]")
     ramp_s: float = Field(0.0, ge=0, description="q rises from 0 with a half-cosine over this time [s]")
+    return_from: list[str] | None = Field(
+        None, min_length=1, description="outflow names whose removed water this inflow returns (a return pump)")
+    return_time_s: float | None = Field(None, gt=0, description="the return pump's time constant [s]")
 
     @model_validator(mode="after")
     def _check(self):
         if self.region.box_m is None:
             raise ValueError("region must be a box_m (the duct behind the opening)")
-        if (self.flow_rate_m2_s is None) == (self.flow_rate_file is None):
-            raise ValueError("give exactly one of 'flow_rate_m2_s' or 'flow_rate_file'")
+        given = [k for k in ("flow_rate_m2_s", "flow_rate_file", "return_from") if getattr(self, k) is not None]
+        if len(given) != 1:
+            raise ValueError("give exactly one of 'flow_rate_m2_s', 'flow_rate_file' or 'return_from'"
+                             + (f" (got {', '.join(given)})" if given else ""))
+        if (self.return_from is None) != (self.return_time_s is None):
+            raise ValueError("'return_time_s' goes with 'return_from' (the return pump), and only with it")
+        if self.return_from is not None:
+            if self.ramp_s > 0:
+                raise ValueError("ramp_s: a return pump (return_from) has no ramp; it starts from what is owed")
+            return self
         t, q = self.flow_rate_series()
         if np.any(q < 0) or not np.all(np.isfinite(q)):
             raise ValueError(f"flow_rate_m2_s must be >= 0 (got {q.min():g})")
@@ -331,7 +351,9 @@ class Inflow(_Strict):
         return self
 
     def flow_rate_series(self) -> tuple[np.ndarray, np.ndarray]:
-        """(t [s], q [m^2/s]) arrays; a constant is one sample."""
+        """(t [s], q [m^2/s]) arrays; a constant is one sample (a return pump: q = 0, set as it runs)."""
+        if self.return_from is not None:
+            return np.zeros(1), np.zeros(1)
         if self.flow_rate_file is not None:
             try:
                 text = Path(self.flow_rate_file).read_text().replace(",", " ")
@@ -348,9 +370,25 @@ class Inflow(_Strict):
         a = np.asarray(self.flow_rate_m2_s, np.float64)
         return a[:, 0].copy(), a[:, 1].copy()
 
-    def opening_x_m(self) -> float:
-        x0, x1, _, _ = self.region.bounds()
-        return x1 if self.direction == "+x" else x0
+    @property
+    def axis(self) -> str:
+        """'x' or 'z': the coordinate the water enters along."""
+        return self.direction[1]
+
+    @property
+    def sign(self) -> float:
+        return 1.0 if self.direction[0] == "+" else -1.0
+
+    def opening_m(self) -> float:
+        """The opening line's coordinate along ``axis``: the region's face on the downstream side."""
+        x0, x1, z0, z1 = self.region.bounds()
+        lo, hi = (x0, x1) if self.axis == "x" else (z0, z1)
+        return hi if self.sign > 0 else lo
+
+    def across_m(self) -> tuple[float, float]:
+        """The opening's span across ``axis`` [m]."""
+        x0, x1, z0, z1 = self.region.bounds()
+        return (z0, z1) if self.axis == "x" else (x0, x1)
 
 
 class Wavemaker(_Strict):
@@ -432,27 +470,41 @@ class NearField(_Strict):
                 raise ValueError(f"wavemaker.volume_make_up = '{wm.volume_make_up}' must name an overtopping probe "
                                  f"(overtopping probes: {', '.join(n for n, k in kinds.items() if k == 'overtopping') or 'none'})")
         inflow_names = set()
+        outflow_names = [o.name for o in self.outflows]
         for k, f in enumerate(self.inflows):
             if f.name in inflow_names:
                 raise ValueError(f"inflows[{k}].name '{f.name}' is used twice")
             inflow_names.add(f.name)
             x0, x1, z0, z1 = f.region.bounds()
-            xo = f.opening_x_m()
-            if not d.x_min_m <= xo <= d.x_max_m:
-                raise ValueError(f"inflows[{k}]: the opening x = {xo} m (the region's "
-                                 f"{'x_max' if f.direction == '+x' else 'x_min'}) must be inside the domain "
-                                 f"({d.x_min_m} … {d.x_max_m} m)")
-            if z0 < d.z_min_m - 1e-12 or z1 > d.z_max_m + 1e-12:
-                raise ValueError(f"inflows[{k}]: the opening z = {z0} … {z1} m must be inside the domain "
-                                 f"({d.z_min_m} … {d.z_max_m} m)")
-            if z1 - z0 < d0:
-                raise ValueError(f"inflows[{k}].region is lower than particle_spacing_m")
+            span = {"x": (d.x_min_m, d.x_max_m), "z": (d.z_min_m, d.z_max_m)}
+            other = "z" if f.axis == "x" else "x"
+            xo = f.opening_m()
+            face = {("x", 1.0): "x_max", ("x", -1.0): "x_min", ("z", 1.0): "z_max", ("z", -1.0): "z_min"}
+            if not span[f.axis][0] <= xo <= span[f.axis][1]:
+                raise ValueError(f"inflows[{k}]: the opening {f.axis} = {xo} m (the region's "
+                                 f"{face[f.axis, f.sign]}) must be inside the domain "
+                                 f"({span[f.axis][0]} … {span[f.axis][1]} m)")
+            a0, a1 = f.across_m()
+            if a0 < span[other][0] - 1e-12 or a1 > span[other][1] + 1e-12:
+                raise ValueError(f"inflows[{k}]: the opening {other} = {a0} … {a1} m must be inside the domain "
+                                 f"({span[other][0]} … {span[other][1]} m)")
+            if a1 - a0 < d0:
+                raise ValueError(f"inflows[{k}].region is {'lower' if other == 'z' else 'narrower'} than "
+                                 f"particle_spacing_m")
             from .geometry import wall_layers
 
             need = wall_layers(self.numerics.re_density, self.numerics.re_laplacian) * d0
-            if x1 - x0 < need - 1e-9 * d0:
-                raise ValueError(f"inflows[{k}].region is {x1 - x0:g} m long, shorter than the inflow wall "
-                                 f"({need:g} m = wall_layers x particle_spacing_m)")
+            length = (x1 - x0) if f.axis == "x" else (z1 - z0)
+            if length < need - 1e-9 * d0:
+                raise ValueError(f"inflows[{k}].region is {length:g} m {'long' if f.axis == 'x' else 'deep'}, "
+                                 f"shorter than the inflow wall ({need:g} m = wall_layers x particle_spacing_m)")
+            if f.return_from is not None and wm is not None and wm.volume_make_up is not None:
+                raise ValueError(f"inflows[{k}].return_from: the wavemaker's volume_make_up already returns the "
+                                 f"overtopped water; use one of the two")
+            for name in f.return_from or []:
+                if name not in outflow_names:
+                    raise ValueError(f"inflows[{k}].return_from: no outflow named '{name}'"
+                                     + (f" (outflows: {', '.join(outflow_names)})" if outflow_names else ""))
         for k, o in enumerate(self.outflows):
             if o.recycle_to is not None and o.recycle_to not in inflow_names:
                 raise ValueError(f"outflows[{k}].recycle_to: no inflow named '{o.recycle_to}'"

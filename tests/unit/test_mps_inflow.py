@@ -175,7 +175,15 @@ _BASE = """  duration_s: 0.1
     ("{name: a, region: {box_m: [-0.1, 0.0, 0.0, 0.05]}, direction: +x, flow_rate_m2_s: [[0, 0.01], [1, -1]]}",
      "", "must be >= 0 (got -1)"),
     ("{name: a, region: {box_m: [-0.1, 0.0, 0.0, 0.05]}, direction: +x}", "",
-     "exactly one of 'flow_rate_m2_s' or 'flow_rate_file'"),
+     "exactly one of 'flow_rate_m2_s', 'flow_rate_file' or 'return_from'"),
+    ("{name: a, region: {box_m: [-0.1, 0.0, 0.0, 0.05]}, direction: +x, return_from: [o]}",
+     "  outflows: [{name: o, region: {box_m: [0.3, 0.5, 0.0, 0.5]}}]\n", "'return_time_s' goes with 'return_from'"),
+    ("{name: a, region: {box_m: [-0.1, 0.0, 0.0, 0.05]}, direction: +x, return_from: [o], return_time_s: 1,"
+     " ramp_s: 1}", "  outflows: [{name: o, region: {box_m: [0.3, 0.5, 0.0, 0.5]}}]\n", "has no ramp"),
+    ("{name: a, region: {box_m: [-0.1, 0.0, 0.0, 0.05]}, direction: +x, return_from: [x], return_time_s: 1}",
+     "  outflows: [{name: o, region: {box_m: [0.3, 0.5, 0.0, 0.5]}}]\n", "no outflow named 'x' (outflows: o)"),
+    ("{name: a, region: {box_m: [0.1, 0.2, -0.3, -0.1]}, direction: +z, flow_rate_m2_s: 0.01}", "",
+     "the opening z = -0.1 m (the region's z_max) must be inside the domain"),
     ("{name: a, region: {box_m: [-0.02, 0.0, 0.0, 0.05]}, direction: +x, flow_rate_m2_s: 0.01}", "",
      "shorter than the inflow wall"),
     ("{name: a, region: {box_m: [-0.1, 0.0, 0.0, 0.05]}, direction: +x, flow_rate_m2_s: 0.01}",
@@ -186,9 +194,19 @@ def test_bad_input_is_one_line(tmp_path, inflow, outflow, expected):
     with pytest.raises(SceneError) as info:
         load_scene(p)
     msg = str(info.value)
-    where = "near_field.outflows[0]" if "recycle_to" in outflow else "near_field.inflows[0]"
+    where = "near_field.outflows[0]" if "recycle_to:" in outflow else "near_field.inflows[0]"
     assert "\n" not in msg and expected in msg and where in msg, msg
     print(msg)
+
+
+def test_return_pump_and_volume_make_up_exclude_each_other():
+    sc = _scene(flow_rate_m2_s=None, return_from=["end"], return_time_s=1.0)
+    sc["outflows"][0].pop("recycle_to")
+    sc["probes"].append(dict(kind="overtopping", name="q", x_m=0.25, crest_z_m=0.0))
+    sc["wavemaker"] = dict(region=dict(box_m=[0.0, 0.02, 0.1, 0.3]), still_water_level_m=0.1, max_back_m=0.0,
+                           max_forward_m=0.0, volume_make_up="q")
+    with pytest.raises(ValueError, match="volume_make_up already returns"):
+        NearField.model_validate(sc)
 
 
 def test_missing_flow_rate_file_names_the_key(tmp_path):
@@ -197,3 +215,78 @@ def test_missing_flow_rate_file_names_the_key(tmp_path):
     with pytest.raises(SceneError) as info:
         load_scene(p)
     assert "flow_rate_file" in str(info.value) and "\n" not in str(info.value)
+
+
+def _bed_scene(**inflow):
+    """Still water over a floor with a duct cut through it: the inflow enters upward (+z) through the bed."""
+    bed = dict(name="bed", region=dict(box_m=[0.1, 0.15, -0.08, 0.0]), direction="+z", flow_rate_m2_s=Q)
+    bed.update(inflow)
+    return dict(
+        duration_s=0.2, particle_spacing_m=D0,
+        domain=dict(x_min_m=0.0, x_max_m=0.3, z_min_m=0.0, z_max_m=0.4),
+        fluid_regions=[dict(box_m=[0.0, 0.3, 0.0, 0.08])],
+        walls=[dict(box_m=[-0.06, 0.0, -0.08, 0.4]), dict(box_m=[0.3, 0.36, -0.08, 0.4]),
+               dict(box_m=[-0.06, 0.36, -0.08, 0.0])],
+        inflows=[bed], probes=[dict(kind="count", name="n_fluid")], probe_interval_s=0.01)
+
+
+def test_bed_inflow_enters_upward_with_q_t_over_d0_squared_particles():
+    m = MPSModel(NearField.model_validate(_bed_scene()))
+    w = m.inflows[0]
+    assert (w.a, w.b, w.sign) == ("z", "x", 1.0) and w.x_open == pytest.approx(0.0)
+    assert w.n_z == 5 and w.h_open == pytest.approx(0.05)  # five lattice columns across the 5 cm opening
+    while m.t < m.t_end:
+        m.step()
+    P = m.particles
+    assert w.S == pytest.approx(Q * m.t / w.h_open, rel=1e-12)
+    assert w.created == w.n_z * int(np.floor(w.S / D0 + 0.5)) >= 15
+    assert m.n_fluid0 + w.created == np.count_nonzero(P.kind == FLUID)
+    blk = P.moving == w.code
+    assert np.count_nonzero(blk) == w.n_cols * w.n_z
+    assert np.all(P.z[blk] <= w.x_open) and np.all((P.x[blk] > 0.1) & (P.x[blk] < 0.15))
+    assert np.allclose(P.vz[blk], Q / w.h_open) and np.allclose(P.vx[blk], 0.0)
+    # the water level rises by the volume let in over the tank's width, within one row of the opening
+    assert np.all(P.z[P.kind == FLUID] > 0.0)
+
+
+@pytest.fixture(scope="module")
+def pumped():
+    """The constant scene with its inflow turned into a return pump of the outflow 'end' (tau = 0.05 s)."""
+    sc = _scene(flow_rate_m2_s=None, return_from=["end"], return_time_s=0.05)
+    sc["duration_s"] = 0.5
+    m = MPSModel(NearField.model_validate(sc))
+    w = m.inflows[0]
+    trace = []
+    while m.t < m.t_end:
+        S0, q0 = w.S, w.flow_rate(m.t)
+        dt = m.step()
+        trace.append((m.t, dt, S0, q0, w.S, m.removed["end"], w.flow_rate(m.t)))
+    return m, np.array(trace)
+
+
+def test_return_pump_holds_q_owed_over_tau_over_each_step(pumped):
+    m, tr = pumped
+    w = m.inflows[0]
+    t, dt, S0, q0, S1, removed, q1 = tr.T
+    assert removed[-1] > 100, "the outflow should have removed water to return"
+    assert np.allclose(S1, S0 + q0 * dt / w.h_open, rtol=0, atol=1e-15)   # q held over the step
+    owed = D0 * D0 * removed - w.h_open * S1
+    assert np.allclose(q1, np.maximum(owed, 0.0) / 0.05, rtol=1e-12, atol=0)
+    assert q0[0] == 0.0 and w.created > 50
+
+
+def test_return_pump_lags_the_removal_by_its_time_constant(pumped):
+    # a first-order lag: what is still owed at t is the removal of the last few tau plus exp(-T/tau) of the rest
+    m, tr = pumped
+    w = m.inflows[0]
+    t, dt, S0, q0, S1, removed, q1 = tr.T
+    V = D0 * D0 * removed
+    owed = V - w.h_open * S1
+    late = t > 0.25
+    T = 3 * 0.05
+    V_before = np.interp(t - T, t, V, left=0.0)
+    assert np.all(owed[late] <= V[late] - V_before[late] + np.exp(-T / 0.05) * V_before[late] + w.h_open * D0)
+    assert np.all(owed >= -w.h_open * D0)  # never more than one step's push ahead of the removal
+    ds = m.outputs()["probes.nc"]
+    assert ds.attrs["return_pump_feed_from"] == "end" and ds.attrs["return_pump_feed_time_s"] == 0.05
+    assert ds.attrs["return_pump_feed_returned_m2"] == pytest.approx(w.h_open * w.S)
