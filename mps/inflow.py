@@ -19,7 +19,7 @@ successful step every block particle whose centre has crossed the opening line (
 (keeping u_a = s U, u_b = 0, its pressure) and a new column of n_z particles is added at the back of the block, so the
 block never runs out; the columns are re-labelled from the front (surface wall for the first
 ``geometry.inflow_wall_rows`` columns, dummy behind).  The fluid created up to time t is therefore
-n_z floor(S(t)/d0 + 1/2) particles (for a block whose front column starts at x_open - s d0/2), i.e.
+n_z floor(S(t)/d0 + 1/2) particles (for a block whose front column starts at a_open - s d0/2), i.e.
 q t / d0^2 within one column.
 
 Return pump (``return_from``, options.Inflow): q is not prescribed but set after every good step from the
@@ -57,7 +57,7 @@ class InflowWall:
         # a: the coordinate along the entry direction (the block moves along it), b: across the opening
         self.a, self.b = ("x", "z") if opt.axis == "x" else ("z", "x")
         self.va, self.vb = "v" + self.a, "v" + self.b
-        self.x_open = opt.opening_m()
+        self.a_open = opt.opening_m()
         self.d0 = d0 = model.d0
         self._tq, self._q = opt.flow_rate_series()
         self.ramp = opt.ramp_s
@@ -70,14 +70,14 @@ class InflowWall:
             raise ValueError(f"near_field.inflows: '{opt.name}': its region holds no lattice point")
         self.idx = sel
         self.pid = P.pid[sel].copy()
-        self.x_ref = getattr(P, self.a)[sel].copy()  # position along a at S = 0
-        self.col = np.floor(self.sign * (self.x_open - self.x_ref) / d0 + 1e-9).astype(np.int64)
+        self.a_ref = getattr(P, self.a)[sel].copy()  # position along a at S = 0
+        self.col = np.floor(self.sign * (self.a_open - self.a_ref) / d0 + 1e-9).astype(np.int64)
         self.n_cols = wall_layers(model.opt.numerics.re_density, model.opt.numerics.re_laplacian)
         self.n_wall_cols = inflow_wall_rows(model.opt.numerics.re_density)
         front = self.col == 0
-        self.x_ref_front = float(self.x_ref[front][0])
-        self.z_levels = np.sort(getattr(P, self.b)[sel][front])  # positions across the opening
-        self.n_z = self.z_levels.size
+        self.a_ref_front = float(self.a_ref[front][0])
+        self.b_levels = np.sort(getattr(P, self.b)[sel][front])  # positions across the opening
+        self.n_z = self.b_levels.size
         if not np.all(np.bincount(self.col, minlength=self.n_cols) == self.n_z):
             raise ValueError(f"near_field.inflows: '{opt.name}': the duct is not a full lattice block")
         self.h_open = self.n_z * d0
@@ -123,13 +123,13 @@ class InflowWall:
         self._U_new = U1
         idx = self._indices(P)
         S_now = self._S_new if theta == 1.0 else self.S + theta * (self._S_new - self.S)
-        getattr(P, self.a)[idx] = self.x_ref + self.sign * S_now
+        getattr(P, self.a)[idx] = self.a_ref + self.sign * S_now
         getattr(P, self.va)[idx] = self.sign * U1
         getattr(P, self.vb)[idx] = 0.0
 
     def place(self, P) -> None:
         """Put the block at the position of the last ``move`` (after a pressure stage at theta < 1)."""
-        getattr(P, self.a)[self._indices(P)] = self.x_ref + self.sign * self._S_new
+        getattr(P, self.a)[self._indices(P)] = self.a_ref + self.sign * self._S_new
 
     # ---- after a good step: columns past the opening become fluid, new columns behind -----------------------
 
@@ -138,7 +138,7 @@ class InflowWall:
         a dict of arrays for ``Particles.extend`` (or None), and the next fresh id."""
         self.S = self._S_new
         idx = self._indices(P)
-        crossed = self.sign * (getattr(P, self.a)[idx] - self.x_open) > 0.0
+        crossed = self.sign * (getattr(P, self.a)[idx] - self.a_open) > 0.0
         if not crossed.any():
             return None, next_pid
         n_cross = int(np.unique(self.col[crossed]).size)
@@ -149,9 +149,9 @@ class InflowWall:
         P.moving[gone] = 0
         self.created += int(gone.size)
         keep = ~crossed
-        self.idx, self.pid, self.x_ref = idx[keep], self.pid[keep], self.x_ref[keep]
+        self.idx, self.pid, self.a_ref = idx[keep], self.pid[keep], self.a_ref[keep]
         self.col = self.col[keep] - n_cross
-        self.x_ref_front -= self.sign * n_cross * self.d0
+        self.a_ref_front -= self.sign * n_cross * self.d0
         # new columns at the back
         cols = np.arange(self.n_cols - n_cross, self.n_cols, dtype=np.int64)
         n_new = cols.size * self.n_z
@@ -164,13 +164,13 @@ class InflowWall:
                 pid[k] = next_pid
                 next_pid += 1
         col_new = np.repeat(cols, self.n_z)
-        x_ref = self.x_ref_front - self.sign * col_new * self.d0
-        new = {self.a: x_ref + self.sign * self.S, self.b: np.tile(self.z_levels, cols.size),
+        a_ref = self.a_ref_front - self.sign * col_new * self.d0
+        new = {self.a: a_ref + self.sign * self.S, self.b: np.tile(self.b_levels, cols.size),
                self.va: np.full(n_new, self.sign * self._U_new), self.vb: np.zeros(n_new)}
         new.update(p=np.zeros(n_new),
                    kind=np.full(n_new, DUMMY, np.int64), moving=np.full(n_new, self.code, np.int64), pid=pid)
         self.pid = np.concatenate([self.pid, pid])
-        self.x_ref = np.concatenate([self.x_ref, x_ref])
+        self.a_ref = np.concatenate([self.a_ref, a_ref])
         self.col = np.concatenate([self.col, col_new])
         self.idx = np.concatenate([self.idx, np.full(n_new, -1, np.int64)])  # found by id after the append
         # re-label the old columns from the front: surface wall first, dummies behind

@@ -51,7 +51,7 @@ def test_constant_q_makes_q_t_over_d0_squared_particles_within_one_column(consta
     w = m.inflows[0]
     assert w.n_z == 5 and w.h_open == pytest.approx(0.05)
     assert w.S == pytest.approx(Q * m.t / w.h_open, rel=1e-12)  # trapezoidal S is exact for a constant q
-    # the front column starts at x_open - d0/2: n_z floor(S/d0 + 1/2) particles, q t / d0^2 within a column
+    # the front column starts at a_open - d0/2: n_z floor(S/d0 + 1/2) particles, q t / d0^2 within a column
     assert w.created == w.n_z * int(np.floor(w.S / D0 + 0.5))
     assert abs(w.created - Q * m.t / D0**2) <= w.n_z
     assert w.created >= 25  # the run is long enough to be a test of something
@@ -67,7 +67,7 @@ def test_block_keeps_its_columns_and_moves_with_the_inflow_velocity(constant):
     assert np.allclose(P.vx[blk], w.velocity(m.t)) and np.allclose(P.vz[blk], 0.0)
     # every block particle is behind the opening, the columns d0 apart
     xs = np.unique(np.round(P.x[blk] / D0, 6))
-    assert np.all(xs * D0 <= w.x_open) and np.allclose(np.diff(xs), 1.0)
+    assert np.all(xs * D0 <= w.a_open) and np.allclose(np.diff(xs), 1.0)
 
 
 def test_ledger_exact_ids_unique_and_recycled(constant):
@@ -108,7 +108,7 @@ def test_minus_x_inflow_mirrors_the_plus_x_one(constant):
     sc["duration_s"] = 0.1
     m = MPSModel(NearField.model_validate(sc))
     w = m.inflows[0]
-    assert w.x_open == pytest.approx(0.4) and w.sign == -1.0
+    assert w.a_open == pytest.approx(0.4) and w.sign == -1.0
     while m.t < m.t_end:
         m.step()
     assert w.S == pytest.approx(Q * m.t / w.h_open, rel=1e-12)
@@ -233,7 +233,7 @@ def _bed_scene(**inflow):
 def test_bed_inflow_enters_upward_with_q_t_over_d0_squared_particles():
     m = MPSModel(NearField.model_validate(_bed_scene()))
     w = m.inflows[0]
-    assert (w.a, w.b, w.sign) == ("z", "x", 1.0) and w.x_open == pytest.approx(0.0)
+    assert (w.a, w.b, w.sign) == ("z", "x", 1.0) and w.a_open == pytest.approx(0.0)
     assert w.n_z == 5 and w.h_open == pytest.approx(0.05)  # five lattice columns across the 5 cm opening
     while m.t < m.t_end:
         m.step()
@@ -243,7 +243,7 @@ def test_bed_inflow_enters_upward_with_q_t_over_d0_squared_particles():
     assert m.n_fluid0 + w.created == np.count_nonzero(P.kind == FLUID)
     blk = P.moving == w.code
     assert np.count_nonzero(blk) == w.n_cols * w.n_z
-    assert np.all(P.z[blk] <= w.x_open) and np.all((P.x[blk] > 0.1) & (P.x[blk] < 0.15))
+    assert np.all(P.z[blk] <= w.a_open) and np.all((P.x[blk] > 0.1) & (P.x[blk] < 0.15))
     assert np.allclose(P.vz[blk], Q / w.h_open) and np.allclose(P.vx[blk], 0.0)
     # the water level rises by the volume let in over the tank's width, within one row of the opening
     assert np.all(P.z[P.kind == FLUID] > 0.0)
