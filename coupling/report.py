@@ -23,7 +23,9 @@ Goda (2009) prediction, and the ratios q_sim / q_formula.  When probes.nc has wa
 over the same window (:func:`wall_force_stats`), the still-water force on the probe's span, and beside the
 measured wave part (force minus still-water force) Goda's (2000) design wave force on that span
 (:func:`wall_force_design`, coupling.formulas.goda_wall_pressure) at the height and period handed to the
-overtopping formulas.  With the runner's cost attributes (coupling.runner.cost_attrs) summary.md ends with the
+overtopping formulas.  A water budget follows (:func:`water_budget`): each near-field gauge's mean level in four
+parts of the window, and the volumes that left through the outflows and came back (return pumps, inflows,
+the paddle's volume make-up).  With the runner's cost attributes (coupling.runner.cost_attrs) summary.md ends with the
 run's cost (:func:`run_cost`); a sweep's report adds ``accuracy_cost.csv`` (:func:`accuracy_cost_rows`).
 
 Simulated q: the cumulative volume V(t) over the analysis window [t_skip, t_end] (t_skip default:
@@ -318,6 +320,62 @@ def _cost_lines(cost: list) -> list[str]:
             it = c["ppe_iterations_per_step"]
             out.append(f"\n{c['part']}: {parts}" + (f"; {it:.1f} PPE iterations per step" if it is not None else "")
                        + ".")
+    return out
+
+
+def water_budget(probes: xr.Dataset, scene: dict, gauges: list, t_from: float, t_end: float,
+                 parts: int = 4) -> dict:
+    """The near field's water budget over the q window: the mean level of every gauge in ``parts`` equal
+    sub-windows of [t_from, t_end] (a level that sinks over the record lowers q: the far field that drives the
+    paddle has no structure, so nothing replaces the overtopped water unless the scene returns it), and the
+    volumes per unit width [m3/m] that left through each outflow, came back through each return pump or inflow,
+    or were pushed in by the paddle's volume make-up (its forward drift times the still-water depth over the
+    paddle's bed), from probes.nc's attributes (mps.model.outputs)."""
+    a = probes.attrs
+    near = scene.get("near_field") or {}
+    d0 = float(near.get("particle_spacing_m") or 0.0)
+    t = probes["time"].values.astype(float)
+    edges = np.linspace(t_from, t_end, parts + 1)
+    windows = list(zip(edges[:-1], edges[1:]))
+    levels = {}
+    for g in gauges:
+        v = probes[g].values.astype(float)
+        levels[g] = [float(np.nanmean(v[(t >= lo) & (t <= hi)])) if np.any((t >= lo) & (t <= hi)) else None
+                     for lo, hi in windows]
+    volumes = []
+    for k in sorted(a):
+        if k.startswith("removed_by_outflow_"):
+            volumes.append((f"left through outflow {k[len('removed_by_outflow_'):]}", d0 * d0 * float(a[k])))
+    pumps = {k[len("return_pump_"):-len("_returned_m2")] for k in a if k.startswith("return_pump_")
+             and k.endswith("_returned_m2")}
+    for k in sorted(a):
+        if k.startswith("created_by_inflow_"):
+            name = k[len("created_by_inflow_"):]
+            what = "returned by pump" if name in pumps else "made by inflow"
+            volumes.append((f"{what} {name}", d0 * d0 * float(a[k])))
+    if "volume_make_up_m" in a:
+        wm = near.get("wavemaker") or {}
+        box = (wm.get("region") or {}).get("box_m")
+        depth = float(wm["still_water_level_m"]) - float(box[2]) if box and "still_water_level_m" in wm else None
+        drift = float(a["volume_make_up_m"])
+        volumes.append((f"volume make-up (paddle drift {drift:.3g} m)", drift * depth if depth is not None else None))
+    return dict(windows=windows, levels=levels, volumes=volumes)
+
+
+def _budget_lines(budget: dict) -> list[str]:
+    if not budget["levels"] and not budget["volumes"]:
+        return []
+    out = []
+    if budget["levels"]:
+        head = " | ".join(f"{lo:.4g} … {hi:.4g} s" for lo, hi in budget["windows"])
+        out += ["", "Water budget: mean level of each near-field gauge [mm] in consecutive parts of the q window "
+                "(a sinking level lowers q; README \"Return pump\"):", "",
+                f"| gauge | {head} |", "|---|" + "---|" * len(budget["windows"])]
+        for g, lv in budget["levels"].items():
+            out.append(f"| {g} | " + " | ".join(_fmt(None if v is None else 1e3 * v, ".1f") for v in lv) + " |")
+    if budget["volumes"]:
+        out += ["", "Volumes over the run [m³/m]: " + "; ".join(
+            f"{what} {_fmt(v, '.3g')}" for what, v in budget["volumes"]) + "."]
     return out
 
 
@@ -774,6 +832,7 @@ def write_run_report(A: RunAnalysis) -> list[Path]:
                               "probes; the default corrected gradient under-reads impact loads by 10-20 %, README "
                               "\"Known limits\"):")
     lines += _goda_lines(A.forces.values())
+    lines += _budget_lines(water_budget(A.probes, scene, A.gauges, t_skip, t_end))
     lines += _cost_lines(A.cost)
     lines += ["", "Files: " + ", ".join(q.name for q in written if q.suffix == ".png")]
     p = rdir / "summary.md"

@@ -385,3 +385,34 @@ def test_report_cost_table(tmp_path):
     old.mkdir()
     _write_run(old, np.full(37, 1e-4))
     assert analyse_run(old).cost == []
+
+
+def test_report_water_budget(tmp_path):
+    """Mean gauge level per quarter of the q window and the volumes that left and came back (probes.nc attrs)."""
+    from coupling.report import analyse_run, water_budget
+
+    _write_run(tmp_path, np.full(37, 1e-4))
+    f = tmp_path / "probes.nc"
+    with xr.open_dataset(f) as ds:
+        ds = ds.load()
+    t = ds.time.values
+    ds["g1"].values[:] = -1e-3 * t / 10.0  # a level sinking by 1 mm every 10 s
+    sc = _scene()
+    sc["near_field"].update(particle_spacing_m=0.02,
+                            wavemaker=dict(still_water_level_m=SWL, region=dict(box_m=[-0.08, 0.0, 0.0, 0.6])))
+    ds.attrs.update(scene=json.dumps(sc), removed_by_outflow_weir=500, removed_by_outflow_top=3,
+                    created_by_inflow_back=450, return_pump_back_returned_m2=0.18, volume_make_up_m=0.1)
+    ds.to_netcdf(f, mode="w")
+    A = analyse_run(tmp_path, skip_s=20.0)
+    b = water_budget(A.probes, A.scene, A.gauges, A.t_skip, A.t_end)
+    assert b["windows"] == [(20.0, 30.0), (30.0, 40.0), (40.0, 50.0), (50.0, 60.0)]
+    assert b["levels"]["g1"] == pytest.approx([-2.5e-3, -3.5e-3, -4.5e-3, -5.5e-3], abs=1e-6)
+    vol = dict(b["volumes"])
+    assert vol["left through outflow weir"] == pytest.approx(500 * 4e-4)
+    assert vol["left through outflow top"] == pytest.approx(3 * 4e-4)
+    assert vol["returned by pump back"] == pytest.approx(450 * 4e-4)
+    assert vol["volume make-up (paddle drift 0.1 m)"] == pytest.approx(0.1 * SWL)
+    make_report(tmp_path, skip_s=20.0)
+    md = (tmp_path / "report" / "summary.md").read_text()
+    assert "| g1 | -2.5 | -3.5 | -4.5 | -5.5 |" in md
+    assert "left through outflow weir 0.2; " in md and "returned by pump back 0.18" in md
