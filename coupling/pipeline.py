@@ -13,7 +13,8 @@
 3. the **coupler**: :func:`coupling.stroke.build_stroke` on ``out_dir/far_field/sections.nc``, one
    layer per near-field particle row of the paddle (from the bed to the top of the paddle), written
    to ``out_dir/stroke.nc``; :func:`coupling.stroke.check_stroke_fits` against the paddle's room
-   (``max_back_m``, ``max_forward_m``) -- a stroke that does not fit is a SceneError naming the
+   (``max_back_m``, ``max_forward_m``) and :func:`coupling.stroke.check_stroke_flat_bed` against the flat bed in
+   front of it (mps.wavemaker.scene_flat_room) -- a stroke that does not fit is a SceneError naming the
    extra length;
 4. the **near field** (``mps.model.MPSModel``) into ``out_dir/`` with a copy of its options whose
    wavemaker points at ``stroke.nc`` (and carries ``nest.absorption``).
@@ -44,7 +45,8 @@ import xarray as xr
 
 from coupling.errors import SceneError
 from coupling.formulas import wavenumber
-from coupling.stroke import build_stroke, check_stroke_fits
+from coupling.stroke import build_stroke, check_stroke_fits, check_stroke_flat_bed
+from mps.wavemaker import scene_flat_room
 
 __all__ = ["run_nest", "check_far_field_isolated", "wall_layers_for", "near_field_depth_at_paddle"]
 
@@ -207,6 +209,7 @@ def run_nest(scene: Any, out_dir: str | Path, scene_json: str, progress: bool = 
                               dt=nest.resample_dt_s, ramp_shape=nest.ramp_shape,
                               drift_period=nest.drift_period_s, piston_correction=nest.piston_correction)
         check_stroke_fits(stroke, nf.wavemaker.max_back_m, nf.wavemaker.max_forward_m)
+        check_stroke_flat_bed(stroke, scene_flat_room(nf))
     except ValueError as exc:
         raise fail(f"nest: {exc}") from None
     stroke.attrs["absorption"] = int(bool(nest.absorption))

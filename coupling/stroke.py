@@ -410,3 +410,19 @@ def linear_section(h: float, amplitudes, periods, phases=None, t=None, *, x: flo
         coords=dict(section=("section", [name]), time=("time", t, dict(units="s"))),
         attrs=dict(equations="linear", source="coupling.stroke.linear_section (Airy superposition)"),
     )
+
+
+def check_stroke_flat_bed(stroke: xr.Dataset, flat_room_m: float) -> None:
+    """Raise ValueError if the stroke takes the paddle further forward than the flat bed in front of it reaches
+    (``flat_room_m``, mps.wavemaker.scene_flat_room: how far the face may go before it comes within a spacing of
+    the first fixed particle at the height of its rows, e.g. a sloping bed's first step).  A paddle driven over a
+    rising bed squeezes water through it (README "Volume make-up"); the error names the flat bed needed."""
+    X = np.asarray(stroke["X"].values, dtype=float)
+    xmax = float(X.max())
+    if xmax > flat_room_m:
+        t = np.asarray(stroke["time"].values, dtype=float)
+        z = np.asarray(stroke["z_layer"].values, dtype=float)
+        it, ik = np.unravel_index(np.argmax(X), X.shape)
+        raise ValueError(f"the wall moves {xmax:.4g} m forward (t = {t[it]:.4g} s, layer z = {z[ik]:.3g} m) but the "
+                         f"bed in front of the paddle is flat for only {flat_room_m:.4g} m (a paddle driven over a "
+                         f"rising bed squeezes water through it): needs {xmax - flat_room_m:.4g} m more flat bed")

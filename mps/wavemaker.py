@@ -237,6 +237,17 @@ def _flat_room(P, idx, d0: float) -> float:
     return float(P.x[fixed].min() - face - d0) if fixed.any() else np.inf
 
 
+def scene_flat_room(opt) -> float:
+    """:func:`_flat_room` of a near-field scene's paddle at rest (from the initial particles; inf without a
+    wavemaker), for the coupler's check of the stroke before any run."""
+    from .geometry import build_particles
+
+    if opt.wavemaker is None:
+        return np.inf
+    P = build_particles(opt)
+    return _flat_room(P, np.flatnonzero(P.moving == 1), opt.particle_spacing_m)
+
+
 def mean_period(t: np.ndarray, eta: np.ndarray, fallback: float = 10.0) -> float:
     """Mean zero-up-crossing period of eta(t) [s]; ``fallback`` when it has fewer than two crossings."""
     e = eta - eta.mean() if eta.size else eta

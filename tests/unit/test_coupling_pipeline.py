@@ -176,6 +176,26 @@ def test_stroke_that_does_not_fit_names_the_extra_room(tmp_path):
     assert not (tmp_path / "stroke.nc").exists()
 
 
+def test_stroke_over_a_rising_bed_names_the_flat_bed_needed(tmp_path):
+    """A bed step one row high right in front of the paddle: no flat bed at all, so any forward stroke is refused
+    (mps.wavemaker.scene_flat_room, coupling.stroke.check_stroke_flat_bed) before stroke.nc is written."""
+    from mps.wavemaker import scene_flat_room
+
+    near = scene_dict()["near_field"]
+    # the paddle's front particles at -d0/2 may come to within d0 of the end wall's first particles at 2 + d0/2
+    assert scene_flat_room(make_scene().near_field) == pytest.approx(2.0)
+    near["walls"] = near["walls"] + [dict(box_m=[0.1, 2.0, 0.0, D0])]  # one row up from x = 0.1 m
+    scene = make_scene(near__walls=near["walls"])
+    assert scene_flat_room(scene.near_field) == pytest.approx(0.1)
+    near["walls"][-1] = dict(box_m=[0.0, 2.0, 0.0, D0])
+    scene = make_scene(near__walls=near["walls"])
+    with pytest.raises(SceneError) as e:
+        _run(scene, tmp_path)
+    msg = str(e.value)
+    assert "nest.yaml: nest: the wall moves" in msg and "flat for only 0 m" in msg and "m more flat bed" in msg
+    assert "\n" not in msg and not (tmp_path / "stroke.nc").exists()
+
+
 def test_layers_and_depth_helpers():
     nf = make_scene().near_field
     assert near_field_depth_at_paddle(nf) == pytest.approx(H)

@@ -8,6 +8,7 @@ import xarray as xr
 
 from coupling.formulas import biesel_piston, wavenumber
 from coupling.stroke import (_nwogu_profile, biesel_filter, biesel_gain, build_stroke, check_stroke_fits,
+                             check_stroke_flat_bed,
                              linear_section, ramp, wall_layers)
 
 H = 0.5  # depth [m]
@@ -287,3 +288,14 @@ def test_check_stroke_fits_names_the_needed_length(airy, layers):
         check_stroke_fits(st, max_back_m=0.0, max_forward_m=0.0)
     msg = _one_line(e)
     assert "more room in front" in msg and "more room behind" in msg
+
+
+def test_check_stroke_flat_bed_names_the_flat_bed_needed(airy, layers):
+    st = build_stroke(airy, "toe", "piston", layers, T0, 10.0, drift=False)
+    xmax = float(st.X.max())
+    check_stroke_flat_bed(st, xmax + 1e-6)
+    check_stroke_flat_bed(st, np.inf)
+    with pytest.raises(ValueError) as e:
+        check_stroke_flat_bed(st, xmax - 0.01)
+    msg = _one_line(e)
+    assert f"moves {xmax:.4g} m forward" in msg and "needs 0.01 m more flat bed" in msg
