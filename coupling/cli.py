@@ -64,12 +64,23 @@ def cmd_validate(args: argparse.Namespace) -> int:
 
 
 def _lattice_notes(scene) -> list[str]:
-    """The near field's box faces off the particle lattice (mps.geometry.lattice_notes), for validate and run."""
+    """The near field's box faces off the particle lattice (mps.geometry.lattice_notes) and a paddle room longer
+    than the flat bed in front of the paddle (mps.wavemaker.scene_flat_room), for validate and run."""
     from mps.geometry import lattice_notes
     from mps.options import NearField
+    from mps.wavemaker import scene_flat_room
 
     nf = getattr(scene, "near_field", None)
-    return lattice_notes(nf) if isinstance(nf, NearField) else []
+    if not isinstance(nf, NearField):
+        return []
+    notes = lattice_notes(nf)
+    if nf.wavemaker is not None:
+        flat = scene_flat_room(nf)
+        if nf.wavemaker.max_forward_m > flat:
+            notes.append(f"near_field.wavemaker.max_forward_m = {nf.wavemaker.max_forward_m:g} m is more than the "
+                         f"flat bed in front of the paddle ({flat:.4g} m): the paddle goes no further forward (a "
+                         f"nest's stroke beyond it is refused, absorption and make-up stop there)")
+    return notes
 
 
 def _check_out_dir(out: Path, force: bool) -> str | None:

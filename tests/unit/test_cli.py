@@ -245,3 +245,13 @@ def test_late_bad_input_with_force_restores_the_previous_run(tmp_path, scene_fil
     capsys.readouterr()
     after = {p.relative_to(out): (p.read_bytes() if p.is_file() else None) for p in out.rglob("*")}
     assert after == before
+
+
+def test_validate_notes_a_paddle_room_longer_than_its_flat_bed(capsys):
+    from pathlib import Path
+
+    case = Path(__file__).resolve().parents[2] / "cases" / "goda_vertical_wall_irregular.yaml"
+    assert main(["validate", str(case)]) == 0
+    out = capsys.readouterr().out
+    assert ("note: near_field.wavemaker.max_forward_m = 0.35 m is more than the flat bed in front of the paddle "
+            "(0.3 m)") in out
