@@ -897,8 +897,8 @@ def accuracy_cost_rows(analyses: list[RunAnalysis], varied: dict) -> tuple[list[
             row += [q, q / eo if q is not None and eo else None]
         for f in probes:
             st = a.forces.get(f)
-            cells = _force_cells(st) if st is not None else [None] * 12
-            row += [cells[7], cells[11]]
+            design = dict(zip(FORCE_DESIGN_COLUMNS, _force_cells(st)[4:])) if st is not None else {}
+            row += [design.get("mean_wave_peak_minus_still_N_m"), design.get("ratio_mean_peak_wave_goda")]
         rows.append(row)
     return hdr, rows
 
