@@ -10,10 +10,24 @@
 # missing length, hence 6.5 m).  Far field over the nest window (t = 70 ... 970 s): toe Hm0 = 2.71 m,
 # T_m-1,0 = 9.97 s, Tp = 9.0 s (section: Hm0 2.77 m, T_m-1,0 10.9 s -- long-wave energy grows over the 900 s).
 # Expected q (coupling.formulas, h = 4.2 m, tan(theta) = 1/40, Rc = 1.5 m): EurOtop 2018 eq 7.7 (impulsive,
-# h^2/(Hm0 L_m-1,0) = 0.042) 0.28 m3/s/m, Goda 2009 0.16 m3/s/m.  The near field has NOT been run: no simulated q.
-#   flume-nest run cases/harbour_fine.yaml --out DIR && flume-nest report DIR --freeboard 1.5
-# Expected cost: ~15x the default's steps (225 000 at dt ~ 4e-3 s) on 4x the particles, i.e. ~60x the default's
-# 358 s of CPU: about 6 CPU hours, 3-6 h of wall time on 2 idle cores (estimate, not measured).
+# h^2/(Hm0 L_m-1,0) = 0.042) 0.28 m3/s/m, Goda 2009 0.16 m3/s/m.
+#   flume-nest run cases/harbour_fine.yaml --out DIR && flume-nest report DIR --freeboard 1.5 --skip 30
+# Run (2026-12-23 late, this scene without the behind_paddle outflow, 2 threads, a sweep sharing the box for the
+# second half): the near field ran 594.8 s of the 900 (149 924 steps, 4 523 s, 7.6 s per simulated second, 3.9e5
+# particle-steps/s, 6.7 PPE iterations per step) and then stopped, as it should, with its last good state: one
+# spray particle thrown over the paddle's top (10.8 m) had left through the domain's seaward edge behind it, at
+# z = 18 m (spray of up to 142 m/s had been seen at t = 496 s).  The behind_paddle outflow now takes such
+# particles out and the pump returns them; the scene has not been re-run with it.  The record up to 594.8 s, over
+# t = 30 ... 594.8 s (58 waves; the report's toe Hm0 2.43 m, T_m-1,0 9.59 s over that window):
+#   q_crest 0.119 m3/s/m (95 % 0.082 ... 0.150, 43 of 58 waves overtop) = 0.61 of EurOtop 2018 (0.197, inside its
+#   90 % band 0.066 ... 0.328) and 1.08 of Goda 2009 (0.111); q_apron_end 0.116.  The default scene's eight seeds
+#   pooled gave 9.3e-2 (0.56 / 0.98).
+#   Water: 65.3 m3/m left over the weir, 59.0 came back through the pump (at most 7.2 m3/m in the line); the mean
+#   level at the wall over four parts of the window -31 / +34 / +114 / +96 mm, at the paddle -83 / -51 / +12 /
+#   -247 mm: the long waves of the far field (their energy grows over the record), no sinking trend.
+#   Wall: per-wave force peaks 221 kN/m (wave part 138, 0.71 of Goda 2000's 193), largest 506 kN/m at t = 508 s
+#   (2.2 of Goda: an impact); moment per wave 0.58 of Goda's, largest 2.0.
+#   The absorber's correction reached -8.9 ... +4.4 m (clipped at the paddle's room in 1 615 steps).
 # The water that overtops: over 900 s at q ~ 0.1 m3/s/m ~90 m3/m leave over the weir, far more than the volume make-up
 # (mps/wavemaker.py) can return (3.0 m of flat bed in front of the paddle at d0 = 0.15 m: 16 m3/m; the level would
 # sink by ~1.5 m over the record).  So (2026-12-23 late) this case returns the drained water with a return pump
@@ -70,8 +84,10 @@ near_field:
     max_forward_m: 6.5
   inflows:   # return pump: the drained water comes back up through the shelf, beyond the paddle's reach
     - {name: return_line, region: {box_m: [6.9, 9.3, -1.5, 0.0]}, direction: "+z",
-       return_from: [drainage_weir, above_domain], return_time_s: 20.0}
+       return_from: [drainage_weir, above_domain, behind_paddle], return_time_s: 20.0}
   outflows:
+    - name: behind_paddle   # spray thrown over the paddle's top (header: the 2026-12-23 run lost one so at 594.8 s)
+      region: {box_m: [-9.0, -7.2, -2.0, 26.0]}
     - name: drainage_weir
       region: {box_m: [69.6, 72.6, -2.0, 26.0]}
     - name: above_domain
