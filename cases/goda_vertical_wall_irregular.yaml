@@ -44,7 +44,14 @@
 # over the weir, 460 came back (at most 0.026 m3/m in the line, 6.7 mm of level); q_crest 2.87e-3 m3/s/m (95 %
 # 2.11e-3 ... 3.50e-3, 43 of 49 waves) = 0.78 of EurOtop 2018 (3.7e-3, inside its 90 % band 1.25e-3 ... 6.2e-3)
 # and 1.06 of Goda 2009 (2.71e-3), against 2.06e-3 (0.56 / 0.76) with the level sinking; q_apron_end 2.72e-3.
-# 604 s of near field (80 000 steps, 2 100 fluid particles).
+# 604 s of near field (80 000 steps, 2 100 fluid particles).  The four seeds with the pump (`flume-nest sweep
+# cases/goda_vertical_wall_irregular.yaml --out DIR --vary far_field.wavemaker.seed=1,2,3,4 --workers 1`, 14-16 min
+# each on one thread, then `flume-nest report DIR --freeboard 0.025 --skip 4.8`): q_crest per seed 2.87e-3 /
+# 2.76e-3 / 2.95e-3 / 2.85e-3 (0.64-0.78 of its EurOtop, 0.97-1.10 of its Goda), the mean level at the wall within
+# -9.4 ... -0.3 mm in every quarter; pooled over 185 waves (157 overtopping) 2.86e-3 m3/s/m (95 % 2.51e-3 ...
+# 3.23e-3) = 0.72 of EurOtop 2018 (3.95e-3 at the pooled toe Hm0 0.110 m, T_m-1,0 1.61 s; inside its 90 % band
+# 1.33e-3 ... 6.60e-3) and 1.04 of Goda 2009 (2.74e-3), against 2.05e-3 (0.52 / 0.75) without it; q_apron_end
+# 2.79e-3.  Wall force: per-wave peaks' wave part 0.62 of Goda 2000, the largest 2.7 (an impact).
 # Run time: 15-22 min end to end on 2 cores (2 numba threads) for the 80 s (22 min on 2026-12-19; 8.5 min on the
 # idle box of 2026-12-23).
 #   flume-nest report DIR --freeboard 0.025 --skip 4.8
