@@ -58,12 +58,12 @@ def cmd_validate(args: argparse.Namespace) -> int:
                           if getattr(getattr(scene, k), "duration_s", None) is not None else k
                           for k in _parts(scene))
     print(f"{args.scene}: ok ({scene.name}: {durations})")
-    for note in _lattice_notes(scene):
+    for note in _scene_notes(scene):
         print(f"note: {note}")
     return 0
 
 
-def _lattice_notes(scene) -> list[str]:
+def _scene_notes(scene) -> list[str]:
     """The near field's box faces off the particle lattice (mps.geometry.lattice_notes) and a paddle room longer
     than the flat bed in front of the paddle (mps.wavemaker.scene_flat_room), for validate and run."""
     from mps.geometry import lattice_notes
@@ -203,7 +203,7 @@ def cmd_run(args: argparse.Namespace) -> int:
     target.open()
     progress = not args.quiet
     if progress:
-        for note in _lattice_notes(scene):
+        for note in _scene_notes(scene):
             print(f"note: {note}")
     try:
         write_text(out / RESOLVED_NAME, resolved_yaml(scene_json, source=Path(args.scene).resolve()))

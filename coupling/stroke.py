@@ -345,20 +345,22 @@ def build_stroke(sections_ds: xr.Dataset, section: str, kind: str, z_layers: Seq
     return ds
 
 
+def _where(stroke: xr.Dataset, flat_index) -> str:
+    """'t = ... s, layer z = ... m' of a flat index into the stroke's X (time x layer)."""
+    it, ik = np.unravel_index(flat_index, stroke["X"].shape)
+    return f"t = {float(stroke['time'].values[it]):.4g} s, layer z = {float(stroke['z_layer'].values[ik]):.3g} m"
+
+
 def check_stroke_fits(stroke: xr.Dataset, max_back_m: float, max_forward_m: float) -> None:
     """Raise ValueError naming the extra room needed if the stroke leaves [-max_back_m, max_forward_m]."""
     X = np.asarray(stroke["X"].values, dtype=float)
-    t = np.asarray(stroke["time"].values, dtype=float)
-    z = np.asarray(stroke["z_layer"].values, dtype=float)
     problems = []
     xmax, xmin = float(X.max()), float(X.min())
     if xmax > max_forward_m:
-        it, ik = np.unravel_index(np.argmax(X), X.shape)
-        problems.append(f"moves {xmax:.4g} m forward (t = {t[it]:.4g} s, layer z = {z[ik]:.3g} m) but max_forward_m "
+        problems.append(f"moves {xmax:.4g} m forward ({_where(stroke, np.argmax(X))}) but max_forward_m "
                         f"is {max_forward_m:g}: needs {xmax - max_forward_m:.4g} m more room in front")
     if -xmin > max_back_m:
-        it, ik = np.unravel_index(np.argmin(X), X.shape)
-        problems.append(f"moves {-xmin:.4g} m back (t = {t[it]:.4g} s, layer z = {z[ik]:.3g} m) but max_back_m "
+        problems.append(f"moves {-xmin:.4g} m back ({_where(stroke, np.argmin(X))}) but max_back_m "
                         f"is {max_back_m:g}: needs {-xmin - max_back_m:.4g} m more room behind")
     if problems:
         raise ValueError("stroke does not fit the wavemaker: the wall " + "; and ".join(problems))
@@ -420,9 +422,6 @@ def check_stroke_flat_bed(stroke: xr.Dataset, flat_room_m: float) -> None:
     X = np.asarray(stroke["X"].values, dtype=float)
     xmax = float(X.max())
     if xmax > flat_room_m:
-        t = np.asarray(stroke["time"].values, dtype=float)
-        z = np.asarray(stroke["z_layer"].values, dtype=float)
-        it, ik = np.unravel_index(np.argmax(X), X.shape)
-        raise ValueError(f"the wall moves {xmax:.4g} m forward (t = {t[it]:.4g} s, layer z = {z[ik]:.3g} m) but the "
+        raise ValueError(f"the wall moves {xmax:.4g} m forward ({_where(stroke, np.argmax(X))}) but the "
                          f"bed in front of the paddle is flat for only {flat_room_m:.4g} m (a paddle driven over a "
                          f"rising bed squeezes water through it): needs {xmax - flat_room_m:.4g} m more flat bed")

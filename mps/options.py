@@ -471,18 +471,17 @@ class NearField(_Strict):
                                  f"(overtopping probes: {', '.join(n for n, k in kinds.items() if k == 'overtopping') or 'none'})")
         inflow_names = set()
         outflow_names = [o.name for o in self.outflows]
+        span = {"x": (d.x_min_m, d.x_max_m), "z": (d.z_min_m, d.z_max_m)}
         for k, f in enumerate(self.inflows):
             if f.name in inflow_names:
                 raise ValueError(f"inflows[{k}].name '{f.name}' is used twice")
             inflow_names.add(f.name)
             x0, x1, z0, z1 = f.region.bounds()
-            span = {"x": (d.x_min_m, d.x_max_m), "z": (d.z_min_m, d.z_max_m)}
             other = "z" if f.axis == "x" else "x"
             xo = f.opening_m()
-            face = {("x", 1.0): "x_max", ("x", -1.0): "x_min", ("z", 1.0): "z_max", ("z", -1.0): "z_min"}
             if not span[f.axis][0] <= xo <= span[f.axis][1]:
                 raise ValueError(f"inflows[{k}]: the opening {f.axis} = {xo} m (the region's "
-                                 f"{face[f.axis, f.sign]}) must be inside the domain "
+                                 f"{f.axis}_{'max' if f.sign > 0 else 'min'}) must be inside the domain "
                                  f"({span[f.axis][0]} … {span[f.axis][1]} m)")
             a0, a1 = f.across_m()
             if a0 < span[other][0] - 1e-12 or a1 > span[other][1] + 1e-12:
