@@ -62,6 +62,13 @@
 #   (95 % 7.3e-3 ... 1.2e-2, 4 of 4 waves): 1.78 x EurOtop 2018 (above its 90 % band 1.8e-3 ... 8.8e-3) and 2.35 x
 #   Goda 2009, against 6.9e-3 (1.31 x, inside the band) without; apron end 7.4e-3.  The paddle drifted 0.156 m
 #   forward (room 0.25 m).  Wall force: per-wave peaks' wave part 0.220 kN/m, 1.08 of Goda 2000 (0.91 without).
+#   2026-12-24, FOUR REALISATIONS of this scene (`flume-nest sweep cases/goda_vertical_wall.yaml --out DIR --vary
+#   near_field.numerics.dt_max_s=0.001,0.00095,0.00105,0.0009 --workers 2`, 1 thread each, ~2 min each, then
+#   `flume-nest report DIR --freeboard 0.025 --skip 4.8`): q at the crest 9.3 / 6.6 / 8.3 / 7.2e-3 m3/s/m, pooled
+#   over the 16 waves 7.92e-3 (95 % 7.06e-3 ... 9.01e-3): 1.50 x EurOtop 2018, inside its 90 % band, 1.99 x Goda
+#   2009; apron end 6.58e-3.  The 9.4e-3 above is the first of them: one realisation of four waves.  With the
+#   long-wave setting (README "Surface pressure half a spacing out": r_e 3.5, surface_pressure half_spacing) the
+#   same four: 6.98e-3 pooled (1.32 x EurOtop, 1.75 x Goda), the wave at the paddle gauge 99 against 107 mm.
 #
 # dt: the default dt_max 1e-3 s.  At 2 / 2.5 / 3.9 / 4 ms (2026-12-21) three of four runs lost a fluid particle
 # under the retreating paddle's foot (t = 8.5 / 3.9 / 3.0 s); with the paddle guard since (README "Time step")

@@ -41,6 +41,7 @@ from . import probes as _probes
 from .errors import Diverged
 from .geometry import INFLOW_CODE, build_particles, escape_bounds
 from .kernels import explicit as kx
+from .kernels import surface_pressure as ksp
 from .kernels import gradient as kg
 from .kernels.gradient_corrected import gradient_corrected
 from .kernels import neighbours as kn
@@ -134,6 +135,31 @@ class MixedSource:
         return kp.source_mixed(free, div_star, m.n_k, m.n0, m.rho / dt, m.rho / dt**2, self.gamma)
 
 
+class SurfacePressure:
+    """The free surface half a spacing outside the surface particles (``pressure.surface_pressure:
+    half_spacing``, kernels/surface_pressure.py): their Dirichlet values from the last correction's pressure
+    gradient, which this term keeps per particle (the model reorders it with the particles)."""
+
+    def __init__(self, n: int):
+        self.gpx = np.zeros(n)
+        self.gpz = np.zeros(n)
+
+    def values(self, m: "MPSModel", free, n_star):
+        P = m.particles
+        return ksp.surface_values(P.x, P.z, P.kind, free, n_star, *m.stage_pairs_n[:2], self.gpx, self.gpz,
+                                  0.5 * m.d0, _probes.SPRAY_FRACTION * m.n0)
+
+    def remember(self, gx, gz) -> None:
+        self.gpx, self.gpz = gx, gz
+
+    def reorder(self, order) -> None:
+        self.gpx, self.gpz = self.gpx[order], self.gpz[order]
+
+    def extend(self, k: int) -> None:
+        self.gpx = np.concatenate([self.gpx, np.zeros(k)])
+        self.gpz = np.concatenate([self.gpz, np.zeros(k)])
+
+
 _GRADIENTS = {"standard": kg.gradient_standard, "antisymmetric": kg.gradient_antisymmetric,
               "corrected": gradient_corrected}
 
@@ -206,6 +232,7 @@ class MPSModel:
             self.gradient = corrected
         self.sound_speed = ps.weak_compressibility.sound_speed_m_s if ps.weak_compressibility else None
         self.clamp_negative = ps.clamp_negative
+        self.surface_pressure = SurfacePressure(P.n) if ps.surface_pressure == "half_spacing" else None
         self.p_floor = None
         if ps.tension_floor is not None and not ps.clamp_negative:
             fz = P.z[P.kind == FLUID]
@@ -353,9 +380,21 @@ class MPSModel:
         order = np.concatenate([np.argsort(cell[:m], kind="stable"),
                                 m + np.argsort(cell[m:], kind="stable")])
         P.permute(order)
-        self.n_now = self.n_now[order]
+        self._reorder_state(order)
         self.solver.permute(order[:m])
         self._invalidate_list()
+
+    def _reorder_state(self, order) -> None:
+        """Per-particle state the model keeps beside the particles, reordered (or cut) as they are."""
+        self.n_now = self.n_now[order]
+        if self.surface_pressure is not None:
+            self.surface_pressure.reorder(order)
+
+    def _extend_state(self, k: int) -> None:
+        """... and extended for k new particles (inflow columns: n0, no pressure gradient yet)."""
+        self.n_now = np.concatenate([self.n_now, np.full(k, self.n0)])
+        if self.surface_pressure is not None:
+            self.surface_pressure.extend(k)
 
     def _max_fluid_speed(self) -> float:
         """max |u_i| over the fluid particles (0 without fluid; NaN if a velocity is NaN)."""
@@ -443,6 +482,9 @@ class MPSModel:
         indptr, indices, data = kp.assemble(free, m, *self.stage_pairs_l, self.lap_coef, diag_extra, free_diag)
         A = sp.csr_matrix((data, indices, indptr), shape=(m, m))
         b = self.source.rhs(self, free, n_star, div_star, dt)
+        if self.surface_pressure is not None:
+            p_surface = self.surface_pressure.values(self, free, n_star)
+            ksp.dirichlet_rhs(free, *self.stage_pairs_l, self.lap_coef, free_diag, p_surface, b)
         if diag_extra and self.source.pressure_rate_form:
             # a velocity-divergence source measures the pressure *increment*: the compressibility term acts on
             # p^{k+1} - p^k, so p^k/(c^2 dt^2) goes to the right-hand side
@@ -456,6 +498,8 @@ class MPSModel:
         if not np.all(np.isfinite(sol)):
             raise Diverged(f"near field: the pressure solve returned non-finite values at t = {self.t:.4f} s")
         kp.scatter_pressure(free, sol, P.p)
+        if self.surface_pressure is not None:
+            P.p[:m][free] = p_surface[free]
         if self.clamp_negative:
             np.maximum(P.p, 0.0, out=P.p)
         elif self.p_floor is not None:
@@ -470,6 +514,8 @@ class MPSModel:
         iptr, inbr, iw = self.stage_pairs_n
         p_hat = None if getattr(self.gradient, "own_p_hat", False) else kg.pressure_min(P.p, P.kind, iptr, inbr)
         gx, gz = self.gradient(P.x, P.z, P.p, p_hat, P.kind, iptr, inbr, iw, self.grad_coef)
+        if self.surface_pressure is not None:
+            self.surface_pressure.remember(gx, gz)
         kg.correct(P.x, P.z, P.vx, P.vz, gx, gz, P.kind, dt / self.rho, dt, (1.0 - self.theta) * dt)
         for place in self.walls_to_place:
             place()
@@ -517,8 +563,9 @@ class MPSModel:
                 gone |= hit
             if gone.any():
                 keep = ~gone
-                P.permute(np.flatnonzero(keep))
-                self.n_now = self.n_now[keep]
+                kept = np.flatnonzero(keep)
+                P.permute(kept)
+                self._reorder_state(kept)
                 self._invalidate_list()
                 self.n_active -= int(gone.sum())  # removed particles are fluid, all in the first block
         if self.inflows:
@@ -527,12 +574,12 @@ class MPSModel:
                 new, self.next_pid = w.commit(P, self.next_pid)
                 if new is not None:
                     P.extend(new)
-                    self.n_now = np.concatenate([self.n_now, np.full(len(new["x"]), self.n0)])
+                    self._extend_state(len(new["x"]))
                     changed = True
             if changed:  # dummy -> wall columns: keep the non-dummy particles first
                 order = np.argsort(P.kind == DUMMY, kind="stable")
                 P.permute(order)
-                self.n_now = self.n_now[order]
+                self._reorder_state(order)
                 self.n_active = int(np.count_nonzero(P.kind != DUMMY))
                 self._invalidate_list()
                 self.solver.invalidate()

@@ -130,6 +130,12 @@ class Pressure(_Strict):
                                 "break, README 'Spray and tension'); waves and impacts stay far above it (lowest "
                                 "-2 rho g H0 in clean dam breaks), hits are counted in probes.nc")
     surface_beta: float = Field(0.97, gt=0, lt=1, description="free surface where n* < beta n0 (seed eq 19)")
+    surface_pressure: Literal["zero", "half_spacing"] = Field(
+        "zero", description="Dirichlet value of the free-surface particles: zero (seed eq 19: the surface through "
+                            "their centres) or half_spacing (the surface d0/2 outside them: p = (d0/2) max(0, "
+                            "-n.grad p) with the last step's gradient, mps/kernels/surface_pressure.py; what lets "
+                            "numerics.re_density/re_laplacian 3.5 pass the hydrostatic tank, README 'Surface "
+                            "pressure half a spacing out')")
     solver: Literal["auto", "cg_amg", "cg_jacobi"] = Field(
         "auto", description="PPE linear solver: CG preconditioned by a reused AMG hierarchy (cg_amg), by "
                             "Jacobi (cg_jacobi), or auto: Jacobi below 3 000 unknowns, AMG above (measured)")

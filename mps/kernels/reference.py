@@ -210,3 +210,24 @@ def paddle_guard(x, vx, z, kind, face, back, v_row, z0, d0):
     x2 = np.where(front, F + 0.5 * d0, np.where(rear, B - 0.5 * d0, x))
     vx2 = np.where(front, np.maximum(vx, V), np.where(rear, np.minimum(vx, V), vx))
     return x2, vx2, int(inside.sum())
+
+
+def surface_values(x, z, kind, free, n_star, re, gpx, gpz, half_d0, n_spray):
+    """kernels.surface_pressure.surface_values over all pairs (the first m = free.shape[0] particles)."""
+    m = free.shape[0]
+    dx, dz, r, _ = _pairs(x, z, re)
+    near = (r > 0) & (r < re)
+    sx = -(np.where(near, dx, 0.0)).sum(axis=1)[:m]
+    sz = -(np.where(near, dz, 0.0)).sum(axis=1)[:m]
+    s = np.hypot(sx, sz)
+    v = -(sx * gpx[:m] + sz * gpz[:m]) / np.where(s > 0, s, 1.0)
+    on = free & (kind[:m] == FLUID) & (n_star[:m] >= n_spray) & (s > 0)
+    return np.where(on, half_d0 * np.maximum(v, 0.0), 0.0)
+
+
+def dirichlet_rhs(x, z, free, re, coef, free_diag, ps, b):
+    """kernels.surface_pressure.dirichlet_rhs with the weights of all pairs (returns a new b)."""
+    m = free.shape[0]
+    w = _pairs(x[:m], z[:m], re)[3]
+    out = b + coef * (w * (free * ps)[None, :]).sum(axis=1)
+    return np.where(free, free_diag * ps, out)
