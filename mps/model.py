@@ -328,7 +328,7 @@ class MPSModel:
         # n_list: the number density at these positions (r_e of eq 16), summed while the list is built
         self.ptr, self.nbr, n_list, iptr = kn.build_list(P.x, P.z, cell, order, start, self.ncx, self.ncz,
                                                          self.r_list, self.list_width, self.n_active,
-                                                         self.re_n, CELL_REACH)
+                                                         self.re_n, CELL_REACH, interactions)
         self._x_built, self._z_built = P.x.copy(), P.z.copy()
         self.list_builds += 1
         if interactions:

@@ -52,10 +52,11 @@ def counting_sort(cell, ncell):
 
 
 @nb.njit(cache=True, inline="always")
-def _scan(i, x, z, cell, order, cell_start, ncx, ncz, r2, out, base, cap, re, reach):
+def _scan(i, x, z, cell, order, cell_start, ncx, ncz, r2, out, base, cap, re, reach, density):
     """Neighbours of particle i (the (2 reach + 1)^2 cells around its own, row by row, each row's cells in x
     order): the first ``cap`` go to out[base:], all are counted; returns (count, n_i, interacting) with
-    n_i = sum_j w(|r_ij|, re) over them in list order (seed eq 16) and the number of them closer than re."""
+    n_i = sum_j w(|r_ij|, re) over them in list order (seed eq 16; 0 unless ``density``) and the number of them
+    closer than re."""
     s = 0.0
     ki = 0
     re2 = re * re
@@ -83,13 +84,14 @@ def _scan(i, x, z, cell, order, cell_start, ncx, ncz, r2, out, base, cap, re, re
                 if k < cap:
                     out[base + k] = j
                 k += 1
-                s += weight(np.sqrt(d2), re)
+                if density:
+                    s += weight(np.sqrt(d2), re)
                 ki += np.int64(d2 < re2)
     return k, s, ki
 
 
 @nb.njit(cache=True, parallel=True)
-def build_list(x, z, cell, order, cell_start, ncx, ncz, r_list, width, n_rows, re, reach=1):
+def build_list(x, z, cell, order, cell_start, ncx, ncz, r_list, width, n_rows, re, reach=1, density=True):
     """CSR neighbour list: j in nbr[ptr[i]:ptr[i+1]] iff j != i and |r_j - r_i| < r_list, for the first
     ``n_rows`` particles, and their number density n_i = sum_j w(|r_ij|) for radius ``re`` <= r_list (seed
     eq 16; the same sum in the same order as :func:`mps.kernels.density.number_density` over this list, so
@@ -97,7 +99,9 @@ def build_list(x, z, cell, order, cell_start, ncx, ncz, r_list, width, n_rows, r
     of the interaction list of radius ``re`` (pairs closer than re, counted in the same pass), is what
     :func:`interaction_fill` needs to build that list in one more pass.  The other particles get empty rows and
     n_i = 0 (the model passes the non-dummy count: dummy particles are neighbours, but nothing is ever computed
-    *for* them, and they are ~40 % of the particles of a tank with three dummy layers).
+    *for* them, and they are ~40 % of the particles of a tank with three dummy layers).  With ``density`` False
+    n is all zeros and the pass skips the square root and division per pair (the model's lists for the kernels
+    after the correction, which need no number density).
 
     The cells (of ``cell``) must be at least r_list / ``reach`` wide: the scan covers ``reach`` cells on each
     side.  The model uses reach 2 (cells of r_list / 2: the 5 x 5 cells cover 81 d0^2 of candidates against
@@ -121,7 +125,7 @@ def build_list(x, z, cell, order, cell_start, ncx, ncz, r_list, width, n_rows, r
     dens = np.zeros(n)
     for i in nb.prange(n_rows):
         cnt[i + 1], dens[i], icnt[i + 1] = _scan(i, x, z, cell, order, cell_start, ncx, ncz, r2, buf, i * width,
-                                                 width, re, reach)
+                                                 width, re, reach, density)
     over = False
     for i in range(n):
         if cnt[i + 1] > width:
@@ -134,7 +138,7 @@ def build_list(x, z, cell, order, cell_start, ncx, ncz, r_list, width, n_rows, r
     nbr = np.empty(cnt[n], np.uint32)
     if over:
         for i in nb.prange(n_rows):
-            _scan(i, x, z, cell, order, cell_start, ncx, ncz, r2, nbr, cnt[i], cnt[i + 1] - cnt[i], re, reach)
+            _scan(i, x, z, cell, order, cell_start, ncx, ncz, r2, nbr, cnt[i], cnt[i + 1] - cnt[i], re, reach, False)
     else:
         for i in nb.prange(n_rows):
             b = i * width

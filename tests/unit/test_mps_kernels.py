@@ -56,6 +56,17 @@ def test_neighbour_list_overflow_path_gives_the_same_list(cloud):
     assert np.array_equal(iptr, c["ire"][0])
 
 
+def test_neighbour_list_without_density_is_the_same_list(cloud):
+    """density=False (the model's lists after the correction) skips the number density: the same list and
+    interaction counts, n all zero, on the one-pass and the overflow path."""
+    c = cloud
+    for width in (64, 8):
+        ptr, nbr, dens, iptr = kn.build_list(c["x"], c["z"], c["cell"], c["order"], c["start"], c["ncx"],
+                                             c["ncz"], c["h"], width, len(c["x"]), RE, 1, False)
+        assert np.array_equal(ptr, c["ptr"]) and np.array_equal(nbr, c["nbr"]) and np.array_equal(iptr, c["ire"][0])
+        assert not dens.any() and c["dens"].any()
+
+
 def test_interaction_list_into_kept_buffers_equals_the_fill_pass(cloud):
     """One pass into scratch buffers kept between calls (longer than the list, holding an earlier list's pairs)
     gives the same arrays, bit for bit, as the fill pass with build_list's counts."""
