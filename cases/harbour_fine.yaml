@@ -28,6 +28,12 @@
 #   Wall: per-wave force peaks 221 kN/m (wave part 138, 0.71 of Goda 2000's 193), largest 506 kN/m at t = 508 s
 #   (2.2 of Goda: an impact); moment per wave 0.58 of Goda's, largest 2.0.
 #   The absorber's correction reached -8.9 ... +4.4 m (clipped at the paddle's room in 1 615 steps).
+# Re-run with the behind_paddle outflow (2026-12-24, 2 threads, sharing the box with other jobs for the first
+# 25 min): it ran past the 594.8 s of the first run without a divergence (snapshots every 30 s to t = 690 s, 6-10
+# s of wall per simulated second) and was then stopped by hand at ~700 s for time.  That Ctrl-C arrived inside a
+# numba call and surfaced as a SystemError, which the runner did not treat as an interrupt, so probes.nc was not
+# written and the record was lost; the runner now finishes the step under way and writes the outputs on Ctrl-C
+# (coupling/runner.py _StopRequest).  The full 900 s with this scene: still to be run.
 # The water that overtops: over 900 s at q ~ 0.1 m3/s/m ~90 m3/m leave over the weir, far more than the volume make-up
 # (mps/wavemaker.py) can return (3.0 m of flat bed in front of the paddle at d0 = 0.15 m: 16 m3/m; the level would
 # sink by ~1.5 m over the record).  So (2026-12-23 late) this case returns the drained water with a return pump

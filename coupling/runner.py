@@ -17,7 +17,9 @@ with ``summary["diverged"]`` set; the CLI turns that into exit code 3.
 from __future__ import annotations
 
 import math
+import signal
 import sys
+import threading
 import time as _time
 from pathlib import Path
 from typing import Any
@@ -116,6 +118,34 @@ def _write_outputs(model: Any, out_dir: Path, scene_json: str, label: str, attrs
     return written
 
 
+class _StopRequest:
+    """Ctrl-C (SIGINT) during a run: the step under way finishes, then the run stops and writes what it has (a
+    KeyboardInterrupt raised inside a numba kernel surfaces as a SystemError and would lose the outputs: a
+    production run, 2026-12-24, lost 660 s of record so).  A second Ctrl-C interrupts at once.  Only in the main
+    thread (signal handlers can only be set there); elsewhere Ctrl-C behaves as Python's default."""
+
+    def __init__(self):
+        self.requested = False
+        self._old = None
+
+    def _handler(self, signum, frame):
+        if self.requested:
+            raise KeyboardInterrupt
+        self.requested = True
+        print("\ninterrupt: stopping after this step and writing the outputs (Ctrl-C again to stop at once)",
+              file=sys.stderr)
+
+    def __enter__(self):
+        if threading.current_thread() is threading.main_thread():
+            self._old = signal.signal(signal.SIGINT, self._handler)
+        return self
+
+    def __exit__(self, *exc) -> bool:
+        if self._old is not None:
+            signal.signal(signal.SIGINT, self._old)
+        return False
+
+
 def run_model(model: Any, out_dir: str | Path, scene_json: str, progress: bool = True, label: str = "",
               *, output: Any = None) -> dict:
     """Run ``model`` to ``model.t_end`` and write its results into ``out_dir``.
@@ -153,35 +183,45 @@ def run_model(model: Any, out_dir: str | Path, scene_json: str, progress: bool =
     wall0 = _time.perf_counter()
     last_post, last_steps = wall0, steps0
     interrupted = False
+    stop = _StopRequest()
     try:
-        while model.t < t_end - eps:
-            t_before = float(model.t)
-            try:
-                dt = model.step()
-            except RuntimeError as exc:
-                if not is_diverged(exc):
-                    raise
-                diverged = " ".join(str(exc).split()) or type(exc).__name__
-                break
-            try:
-                dt = float(dt)
-            except (TypeError, ValueError):
-                dt = math.nan
-            if not (math.isfinite(dt) and dt > 0):
-                diverged = f"the model returned dt={dt!r} at t={t_before:.6g} s; stopping"
-                break
-            bar.update(min(float(model.t), t_end) - min(t_before, t_end))
-            if progress:
-                now = _time.perf_counter()
-                if now - last_post > 0.5:  # steps/s over the last half second (not the compile)
-                    rate = (model.step_count - last_steps) / max(now - last_post, 1e-9)
-                    bar.set_postfix_str(f"{rate:.3g} steps/s {model.status()}", refresh=False)
-                    last_post, last_steps = now, model.step_count
-            if model.t >= next_snap - eps:
-                snaps.write(model)
-                while next_snap <= model.t + eps:
-                    next_snap += interval
+        with stop:
+            while model.t < t_end - eps:
+                t_before = float(model.t)
+                try:
+                    dt = model.step()
+                except RuntimeError as exc:
+                    if not is_diverged(exc):
+                        raise
+                    diverged = " ".join(str(exc).split()) or type(exc).__name__
+                    break
+                try:
+                    dt = float(dt)
+                except (TypeError, ValueError):
+                    dt = math.nan
+                if not (math.isfinite(dt) and dt > 0):
+                    diverged = f"the model returned dt={dt!r} at t={t_before:.6g} s; stopping"
+                    break
+                bar.update(min(float(model.t), t_end) - min(t_before, t_end))
+                if progress:
+                    now = _time.perf_counter()
+                    if now - last_post > 0.5:  # steps/s over the last half second (not the compile)
+                        rate = (model.step_count - last_steps) / max(now - last_post, 1e-9)
+                        bar.set_postfix_str(f"{rate:.3g} steps/s {model.status()}", refresh=False)
+                        last_post, last_steps = now, model.step_count
+                if model.t >= next_snap - eps:
+                    snaps.write(model)
+                    while next_snap <= model.t + eps:
+                        next_snap += interval
+                if stop.requested:
+                    interrupted = True
+                    break
     except KeyboardInterrupt:
+        interrupted = True
+    except SystemError:
+        # a second Ctrl-C raised inside a numba call surfaces as SystemError (its cause the KeyboardInterrupt)
+        if not stop.requested:
+            raise
         interrupted = True
     finally:
         wall = _time.perf_counter() - wall0

@@ -103,6 +103,30 @@ def test_progress_bar_runs(tmp_path, fake_model_cls, capsys):
     assert "fake:" in err and "/0.02 s" in err
 
 
+def test_sigint_finishes_the_step_then_writes_outputs_and_reraises(tmp_path, fake_model_cls):
+    """A real SIGINT during a step (as Ctrl-C arrives, possibly inside a numba kernel) does not interrupt the
+    step: the run stops after it, writes its outputs and re-raises KeyboardInterrupt (exit code 130)."""
+    import os
+    import signal
+
+    model = fake_model_cls(t_end=1.0, dt=0.01)
+    real_step = model.step
+
+    def step():
+        if model.step_count == 5:
+            os.kill(os.getpid(), signal.SIGINT)  # delivered here, in the middle of the step
+        return real_step()
+
+    model.step = step
+    before = signal.getsignal(signal.SIGINT)
+    with pytest.raises(KeyboardInterrupt):
+        run_model(model, tmp_path, SCENE, progress=False)
+    assert model.step_count == 6  # the step under way was finished, no further one taken
+    with xr.open_dataset(tmp_path / "probes.nc") as ds:
+        assert ds.sizes["time"] == 7
+    assert signal.getsignal(signal.SIGINT) is before  # the handler is put back
+
+
 def test_interrupt_writes_outputs_so_far_and_reraises(tmp_path, fake_model_cls):
     model = fake_model_cls(t_end=1.0, dt=0.01)
     real_step = model.step
