@@ -1,9 +1,29 @@
 """Neighbour lists for the MPS kernel unit tests: background cells of the list radius over the points' bounding
-box, then mps.kernels.neighbours.build_list -- the model's own list, without the model."""
+box, then mps.kernels.neighbours.build_list -- the model's own list, without the model; and the lattice tank
+those tests run on."""
 
 from __future__ import annotations
 
+import numpy as np
+
 from mps.kernels import neighbours as kn
+from mps.kernels.kinds import DUMMY, FLUID, WALL
+
+
+def lattice_tank(nx=16, nz=10, wall_above=0):
+    """(x, z, kind): fluid 0 < x < nx, 0 < z < nz on the unit lattice (top free), floor and side walls 3 rows of
+    wall particles and 2 of dummies, the side walls ``wall_above`` rows higher than the water; non-dummy
+    particles first, as in the model."""
+    g = np.arange(-5, nx + 5) + 0.5
+    X, Z = np.meshgrid(g, np.arange(-5, nz + wall_above) + 0.5, indexing="ij")
+    x, z = X.ravel(), Z.ravel()
+    fluid = (x > 0) & (x < nx) & (z > 0) & (z < nz)
+    keep = fluid | (z < 0) | (x < 0) | (x > nx)
+    x, z, fluid = x[keep], z[keep], fluid[keep]
+    depth = np.maximum.reduce([np.where(z < 0, -z, 0), np.where(x < 0, -x, 0), np.where(x > nx, x - nx, 0)])
+    kind = np.where(fluid, FLUID, np.where(depth < 3, WALL, DUMMY)).astype(np.int64)
+    o = np.argsort(kind == DUMMY, kind="stable")
+    return np.ascontiguousarray(x[o]), np.ascontiguousarray(z[o]), kind[o]
 
 
 def neighbour_lists(x, z, r_list, re, width, n_rows=None):

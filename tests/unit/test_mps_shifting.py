@@ -9,28 +9,15 @@ import pytest
 
 from mps.kernels import reference as ref
 from mps.kernels.density import lattice_constants
-from mps.kernels.kinds import DUMMY, FLUID, WALL
+from mps.kernels.kinds import DUMMY, FLUID
 from mps.kernels.shifting import shift, shift_vectors
 
-from _mps_lists import neighbour_lists
+from _mps_lists import lattice_tank as _tank, neighbour_lists
 
 RE = 3.1
 R_LIST = RE + 0.5
 N0, _ = lattice_constants(RE, 2)
 DIM_OVER_N0 = 2.0 / N0
-
-
-def _tank(nx=16, nz=10):
-    """Fluid block 0 < x < nx, 0 < z < nz on the unit lattice (top free), floor and side walls 3 rows of wall
-    particles and 2 of dummies; non-dummy particles first, as in the model."""
-    g = np.arange(-5, nx + 5) + 0.5
-    X, Z = np.meshgrid(g, np.arange(-5, nz) + 0.5, indexing="ij")
-    x, z = X.ravel(), Z.ravel()
-    fluid = (x > 0) & (x < nx) & (z > 0)
-    depth = np.maximum.reduce([np.where(z < 0, -z, 0), np.where(x < 0, -x, 0), np.where(x > nx, x - nx, 0)])
-    kind = np.where(fluid, FLUID, np.where(depth < 3, WALL, DUMMY)).astype(np.int64)
-    o = np.argsort(kind == DUMMY, kind="stable")
-    return np.ascontiguousarray(x[o]), np.ascontiguousarray(z[o]), kind[o]
 
 
 def _disordered_tank(seed, amplitude):

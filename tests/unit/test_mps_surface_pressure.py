@@ -15,26 +15,15 @@ from mps.kernels.density import lattice_constants
 from mps.kernels.kinds import DUMMY, FLUID, WALL
 from mps.kernels.surface_pressure import dirichlet_rhs, surface_values
 
-from _mps_lists import interactions
+from _mps_lists import interactions, lattice_tank
 
 RE = 3.1
 N0, LAM = lattice_constants(RE, 2)
 RHO_G = 1000.0 * 9.81
 
 
-def _tank(nx=16, nz=10):
-    """Fluid 0 < x < nx, 0 < z < nz on the unit lattice (top free), floor and side walls 3 rows of wall particles
-    and 2 of dummies, the side walls up to z = nz + 4; non-dummy particles first, as in the model."""
-    g = np.arange(-5, nx + 5) + 0.5
-    X, Z = np.meshgrid(g, np.arange(-5, nz + 4) + 0.5, indexing="ij")
-    x, z = X.ravel(), Z.ravel()
-    fluid = (x > 0) & (x < nx) & (z > 0) & (z < nz)
-    solid = ~fluid & ((z < 0) | (x < 0) | (x > nx))
-    x, z, fluid = x[fluid | solid], z[fluid | solid], fluid[fluid | solid]
-    depth = np.maximum.reduce([np.where(z < 0, -z, 0), np.where(x < 0, -x, 0), np.where(x > nx, x - nx, 0)])
-    kind = np.where(fluid, FLUID, np.where(depth < 3, WALL, DUMMY)).astype(np.int64)
-    o = np.argsort(kind == DUMMY, kind="stable")
-    return np.ascontiguousarray(x[o]), np.ascontiguousarray(z[o]), kind[o]
+def _tank():
+    return lattice_tank(wall_above=4)
 
 
 def _lists(x, z):
