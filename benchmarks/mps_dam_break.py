@@ -16,7 +16,7 @@ Peer (issue 2): DualSPHysics 5.0 CPU, 2 threads, spacing 0.01 m: 316 s of wall t
 
     python benchmarks/mps_dam_break.py --spacings 0.02
     python benchmarks/mps_dam_break.py --spacings 0.02 0.01 0.005 --sim-s 1 1 0.1   # 80k for 0.1 s only
-    python benchmarks/mps_dam_break.py --spacings 0.01 --courant 0.2   # another Courant number (README)
+    python benchmarks/mps_dam_break.py --spacings 0.01 --courant 0.2   # another Courant number (mps/README.md)
 """
 
 from __future__ import annotations

@@ -148,7 +148,7 @@ a time; 6 periods at dt_max 1.0 / 0.95 / 1.05 ms; jitter = KE_mode/KE at the las
   courant d0 / sqrt(g H), which scales with it too (not measured).  0.25 would save 23 % of the steps of a
   violent flow for a front 0.007 further off: left at 0.2 (a scene can ask for up to 0.25).  That was at theta = 1
   (the pressure stage at r*, within one step's motion of the lists); at theta = 0 the default went to 0.4 on
-  2026-12-21 night (README "Why Courant 0.4": 0.38-0.42 all through, ~half the steps, front 0.177-0.188).
+  2026-12-21 night (mps/README.md "Why Courant 0.4": 0.38-0.42 all through, ~half the steps, front 0.177-0.188).
   Pressure stage position (2026-12-18 evening, ``--set numerics.pressure_stage_theta=T``; one thread, two runs at a
   time): the seed's PPE at r* = r_k + dt u* takes a wave's restoring force one step ahead, v_{k+1} = v_k - dt w^2
   (x_k + dt v_k), so the amplitude falls by sqrt(det) = sqrt(1 - theta w^2 dt^2) per step, exp(-pi theta w dt)
@@ -165,8 +165,8 @@ a time; 6 periods at dt_max 1.0 / 0.95 / 1.05 ms; jitter = KE_mode/KE at the las
   ``--dam-break-wall`` at courant 0.19 / 0.21 identical (dt = dt_max throughout); 6 periods at dt_max 1.0 / 0.95
   / 1.05 ms: R 0.972 / 0.972 / 0.975, T/T_lin 0.978-0.981, KE_mode/KE 0.77-0.88 at the last peaks (no jitter
   growth) -- the same as theta 1's 0.973 / 0.985 / 0.960 over 6 periods: in this slow mode (w dt = 0.005) the
-  predicted gain, 1.5 % per period, is inside the scatter.  Adopted: theta = 0 is the default (README "Why the pressure
-  stage at r_k").
+  predicted gain, 1.5 % per period, is inside the scatter.  Adopted: theta = 0 is the default (mps/README.md "Why the
+  pressure stage at r_k").
 
 Values of ``--set key=value`` are read as YAML (null, true, 0.95, standard); keys are dotted paths into the
 ``near_field`` options (mps/options.py).

@@ -105,7 +105,7 @@ realisations):
   through, front 0.183 / 0.186 / 0.183 / 0.189 / 0.179 (defaults 0.162-0.172); cases/goda_vertical_wall.yaml (sweep
   as above, ``report --freeboard 0.025 --skip 4.8``) through, q_crest 7.0e-3 m3/s/m, 1.33 of EurOtop, 1.76 of Goda
   (7.25e-3, 1.37, 1.82).  Adopted as the default on 2026-12-19 after the CI nest (five realisations per
-  setting: no difference beyond the scatter), the weir, inflow, low-crest and absorption tests (README "Why no
+  setting: no difference beyond the scatter), the weir, inflow, low-crest and absorption tests (mps/README.md "Why no
   clamp"); every "defaults" in this docstring before that line had the clamp on.
   The fast wave at kh 1.88 (2026-12-19, clamp off; ``mode 0.501 0.3 0.02 0.02 [--set ...]``, 3 periods, 3-9 s
   each; the tank is 25 spacings long and its walls act at 0 and 0.50 m, so the 0.2 % length offset is not it):

@@ -52,7 +52,7 @@
 #   at the apron end 5.1e-3 ... 5.9e-3 (mean 5.5e-3).  Earlier defaults, one run each: 4.9e-3 (2026-12-16),
 #   6.0e-3 (2026-12-12), 8.8e-4 with the antisymmetric gradient, whose waves lost a quarter of their height
 #   between the paddle and the wall.
-#   2026-12-18 evening, the pressure stage at r_k (numerics.pressure_stage_theta = 0, the default since; README):
+#   2026-12-18 evening, the pressure stage at r_k (numerics.pressure_stage_theta = 0, the default since; mps/README.md):
 #   q at the crest 7.25e-3 m3/s/m (95 % 6.94e-3 ... 7.50e-3, 4 of 4 waves), 1.37 x EurOtop, 1.82 x Goda; apron end
 #   6.4e-3.  The wave now reaches the wall with less loss, and the simulated q moves further above both formulas.
 #   2026-12-23, VOLUME MAKE-UP on (near_field.wavemaker.volume_make_up: q_crest, this case's setting since; the
@@ -67,11 +67,11 @@
 #   `flume-nest report DIR --freeboard 0.025 --skip 4.8`): q at the crest 9.3 / 6.6 / 8.3 / 7.2e-3 m3/s/m, pooled
 #   over the 16 waves 7.92e-3 (95 % 7.06e-3 ... 9.01e-3): 1.50 x EurOtop 2018, inside its 90 % band, 1.99 x Goda
 #   2009; apron end 6.58e-3.  The 9.4e-3 above is the first of them: one realisation of four waves.  With the
-#   long-wave setting (README "Surface pressure half a spacing out": r_e 3.5, surface_pressure half_spacing) the
+#   long-wave setting (mps/README.md "Surface pressure half a spacing out": r_e 3.5, surface_pressure half_spacing) the
 #   same four: 6.98e-3 pooled (1.32 x EurOtop, 1.75 x Goda), the wave at the paddle gauge 99 against 107 mm.
 #
 # dt: the default dt_max 1e-3 s.  At 2 / 2.5 / 3.9 / 4 ms (2026-12-21) three of four runs lost a fluid particle
-# under the retreating paddle's foot (t = 8.5 / 3.9 / 3.0 s); with the paddle guard since (README "Time step")
+# under the retreating paddle's foot (t = 8.5 / 3.9 / 3.0 s); with the paddle guard since (mps/README.md "Time step")
 # 2 / 3.9 / 4 ms run through in 210 / 149 / 149 s (two at a time, one thread each; 1 ms: 353 s) with q at the crest
 # 6.94e-3 / 7.00e-3 / 7.00e-3 m3/s/m against 7.75e-3 at 1 ms -- 10 % lower, not shown to be scatter, so 1 ms stays.
 # Expected run time: 3.5-6 min for the whole nest (far field ~5 s, near field 11 200 steps at dt = 1e-3 s) with

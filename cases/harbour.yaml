@@ -46,15 +46,15 @@
 #   Near field 4 min 53 s on one thread (the box ran 1.6x slower that day than on 12-16).
 #   2026-12-18 later (AMG hierarchy rebuilt by excess iterations: another realisation): q_crest = 8.75e-2
 #   (6 of 8 waves; 0.44 of EurOtop, 0.72 of Goda), q_apron_end = 3.25e-2.
-#   2026-12-18 evening, the pressure stage at r_k (numerics.pressure_stage_theta = 0, the default since; README):
+#   2026-12-18 evening, the pressure stage at r_k (numerics.pressure_stage_theta = 0, the default since; mps/README.md):
 #   q_crest = 8.75e-2 (95 % 3.9e-2 ... 1.4e-1; 7 of 8 waves; 0.44 of EurOtop, 0.72 of Goda), q_apron_end = 3.75e-2
 #   -- unchanged: here the paddle is only 0.77 wavelengths from the wall, so the time-step damping the change
 #   removed (exp(-pi w dt) per period) had little room to act; the low q is the breaking on the foreshore at
 #   d0 = 0.3 m (Hm0 = 8 d0), not yet isolated.
 #   2026-12-19, no clamp of negative pressures (the default since): q_crest = 9.4e-2 (95 % 4.7e-2 ... 1.5e-1; 7 of
 #   8 waves; 0.47 of EurOtop, 0.77 of Goda), q_apron_end = 4.9e-2; 131 s end to end (benchmarks/nest_harbour.py).
-#   2026-12-21 night (dt now dt_max = 6 ms throughout: the long-wave celerity bound, ~5.5 ms here, is gone, README
-#   "Time step"): q_crest = 9.4e-2 (95 % 3.4e-2 ... 1.6e-1; 6 of 8 waves; 0.41 of EurOtop, 0.68 of Goda),
+#   2026-12-21 night (dt now dt_max = 6 ms throughout: the long-wave celerity bound, ~5.5 ms here, is gone,
+#   mps/README.md "Time step"): q_crest = 9.4e-2 (95 % 3.4e-2 ... 1.6e-1; 6 of 8 waves; 0.41 of EurOtop, 0.68 of Goda),
 #   q_apron_end = 5.1e-2; bit-identical at numerics.courant 0.2 and 0.4 (the particle-speed bound never binds:
 #   `flume-nest sweep cases/harbour.yaml --vary near_field.numerics.courant=0.2,0.4 --workers 2`, 720 s each).
 #   2026-12-22 (build of that day, another realisation of the same code: q_crest 7.0e-2, 6 of 8 waves, 0.35 of

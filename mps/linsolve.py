@@ -195,7 +195,7 @@ class CGAMG:
     4.  Near-field ms per step, two threads, same box and hour: harbour (first 20 s) 14.1 with that rule, 12.6
     with 200 solves, 13.2 with 1000 (set-ups every ~50 solves cost 2.0 ms per step, 14 %); 0.01 m dam break
     (first 0.2 s) 71.9 / 74.6 / 79.2 -- a fixed solve count cannot suit both, the excess count can (numbers
-    in the README's benchmark table).
+    in benchmarks/README.md).
     """
 
     name = "cg_amg"

@@ -25,7 +25,7 @@ One step (seed eqs 2-13):
 dt follows the Courant condition of eq 12, dt = min(alpha_dt d0 / u_max, dt_max), also bounded by the viscous
 limit 0.125 d0^2/nu and by SURFACE_WAVE_FRACTION = 0.2 of the period of the shortest surface wave the lattice
 carries (wavelength 2 d0, deep water: T_s = 2 sqrt(pi d0 / g)), so that omega dt <= 0.4 pi = 1.26 < 2, the stability
-limit of the symplectic gravity-pressure update, whatever dt_max a scene sets (README "Time step").  Isolated particles
+limit of the symplectic gravity-pressure update, whatever dt_max a scene sets (mps/README.md "Time step").  Isolated particles
 (no neighbour inside r_e) have empty interaction sums, so they move ballistically under gravity (seed §2.3.3) until they meet water again.
 """
 
@@ -196,7 +196,7 @@ class MPSModel:
         # dt was also bounded by alpha_dt d0 / sqrt(g H) (the long-wave celerity of the initial water: 1.65 ms in
         # the CI nest); that bound went in on 12-12 after the dam break at d0 = L/80 had pushed particles through
         # the floor at dt = 1 ms, which the code since (wall guard, pressure stage at r_k) no longer does, and it
-        # cost the wave cases up to 3x in steps for nothing measurable (README "Time step")
+        # cost the wave cases up to 3x in steps for nothing measurable (mps/README.md "Time step")
         g = opt.fluid.gravity_m_s2
         if g > 0:
             self.dt_max = min(self.dt_max, SURFACE_WAVE_FRACTION * 2.0 * np.sqrt(np.pi * d0 / g))
@@ -473,7 +473,7 @@ class MPSModel:
 
         # implicit stage (eqs 10, 19) at r_k + theta dt u*: theta = 0 (default) is symplectic Euler, the wave's
         # restoring force at r_k; the seed's theta = 1 (r*) damps a mode of frequency w by exp(-pi w dt) per
-        # period (README "Why the pressure stage at r_k")
+        # period (mps/README.md "Why the pressure stage at r_k")
         m = self.n_active
         n_star, div_star = self.source.densities(self)
         free = kp.free_surface(n_star, m, self.beta * self.n0)

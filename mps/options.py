@@ -108,7 +108,7 @@ class Pressure(_Strict):
                                                              "MPS uses 0.2)")
     gradient: Literal["standard", "antisymmetric", "corrected"] = Field(
         "corrected", description="corrected: seed eq 13 with a corrective matrix (exact for linear pressure fields "
-                                 "on any neighbourhood; the default, README 'Near-field defaults'); standard: seed "
+                                 "on any neighbourhood; the default, mps/README.md 'How the defaults were chosen'); standard: seed "
                                  "eq 13 with p_hat = min p_j; antisymmetric: momentum-conserving pair form (the "
                                  "idea of Khayyer & Gotoh's CMPS)")
     corrected_stabiliser: float = Field(
@@ -122,19 +122,19 @@ class Pressure(_Strict):
     clamp_negative: bool = Field(
         False, description="set negative pressures to zero after the solve (Koshizuka & Oka).  Off by default "
                            "since 2026-12-19: the clamp rectifies the small pressure noise near the surface and "
-                           "damps waves of an amplitude below ~d0 (README 'Why no clamp')")
+                           "damps waves of an amplitude below ~d0 (mps/README.md 'Why no clamp')")
     tension_floor: float | None = Field(
         10.0, gt=0, description="lowest pressure after the solve, in units of rho g H0 (H0: the initial water's "
                                 "height range): p >= -tension_floor rho g H0; null: none.  Stops the tensile spikes "
                                 "of a splash (two particles ~0.3 d0 apart: -5e6 Pa and 1 100 m/s spray in a 2 m dam "
-                                "break, README 'Spray and tension'); waves and impacts stay far above it (lowest "
+                                "break, mps/README.md 'Spray and tension'); waves and impacts stay far above it (lowest "
                                 "-2 rho g H0 in clean dam breaks), hits are counted in probes.nc")
     surface_beta: float = Field(0.97, gt=0, lt=1, description="free surface where n* < beta n0 (seed eq 19)")
     surface_pressure: Literal["zero", "half_spacing"] = Field(
         "zero", description="Dirichlet value of the free-surface particles: zero (seed eq 19: the surface through "
                             "their centres) or half_spacing (the surface d0/2 outside them: p = (d0/2) max(0, "
                             "-n.grad p) with the last step's gradient, mps/kernels/surface_pressure.py; what lets "
-                            "numerics.re_density/re_laplacian 3.5 pass the hydrostatic tank, README 'Surface "
+                            "numerics.re_density/re_laplacian 3.5 pass the hydrostatic tank, mps/README.md 'Surface "
                             "pressure half a spacing out')")
     solver: Literal["auto", "cg_amg", "cg_jacobi"] = Field(
         "auto", description="PPE linear solver: CG preconditioned by a reused AMG hierarchy (cg_amg), by "
@@ -183,8 +183,8 @@ class Shifting(_Strict):
     fluid particle moves ``-A d0 u_max dt`` times the gradient of the particle concentration, only along the
     surface at the free surface, at most ``max_shift_ratio`` d0 per step; its velocity stays.  On by default: it
     keeps the lattice regular, and the standing wave of benchmarks/mps_standing_wave_study.py keeps 0.96-0.99 of
-    its amplitude per period with it (with the repulsion at s = 1) against 0.79-0.88 without (README "Near-field
-    defaults").  ``null`` leaves it out of the step."""
+    its amplitude per period with it (with the repulsion at s = 1) against 0.79-0.88 without (mps/README.md "How the
+    defaults were chosen").  ``null`` leaves it out of the step."""
 
     coefficient: float = Field(2.0, gt=0, le=10, description="A of D_s = A d0 u_max dt (Lind et al.: 1-6)")
     max_shift_ratio: float = Field(0.1, gt=0, le=0.25, description="clip of |dr| per step, in units of d0")
@@ -193,7 +193,7 @@ class Shifting(_Strict):
 class Numerics(_Strict):
     courant: float = Field(0.4, gt=0, le=0.5, description="alpha_dt of seed eq 12: dt <= alpha_dt d0 / max|u| "
                                                           "(0.2 until 2026-12-21; max 0.5: not tested above, "
-                                                          "README 'Time step')")
+                                                          "mps/README.md 'Time step')")
     dt_max_s: float = Field(1.0e-3, gt=0, description="upper bound of dt (seed eq 12); in slow water (waves) it "
                                                       "is what sets dt")
     dt_min_s: float = Field(1.0e-7, gt=0, description="a run whose dt falls below this stops")

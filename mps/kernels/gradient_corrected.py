@@ -38,7 +38,7 @@ def gradient_corrected(x, z, p, p_hat, kind, iptr, inbr, iw, dim_over_n0, stab, 
     interior, the free-surface rows, a sheared or disordered lattice) the consistent part is exact for linear
     fields.
 
-    Why the repulsion sits outside C_i and the floor (measured, README "Near-field defaults"): with
+    Why the repulsion sits outside C_i and the floor (measured, mps/README.md "How the defaults were chosen"): with
     p_j - p_hat_i inside C_i (the first version), a particle could settle half a spacing from a wall (in the gap
     of the wall lattice at a paddle-floor corner: the corrected consistent part balances gravity in any
     configuration, and C_i < D I in the compressed corner weakened eq 13's push) and was then dragged through

@@ -19,7 +19,7 @@ The PPE (kernels/ppe.py, symmetric form sum_j a_ij (p_i - p_j) = b_i with a_ij =
 values as known: an interior row i gets b_i += coef sum_{j free, j < m} w_ij p_j (the term the seed's p_j = 0
 leaves out), a free row b_i = free_diag p_i (its identity row then returns p_i).
 
-Why (README "Surface pressure half a spacing out"): with p = 0 at the centres the pressure stage sees the
+Why (mps/README.md "Surface pressure half a spacing out"): with p = 0 at the centres the pressure stage sees the
 column d0/2 shorter than it is, and the Laplacian of the rows under the surface, whose neighbourhood the surface
 cuts, bends the pressure down there; the wider kernel r_e = 3.5 d0, which scatters long waves half as much
 (benchmarks/mps_tank_modes.py), failed the hydrostatic tank by that deficit (p/rho g h 0.972 against the 2 %

@@ -111,7 +111,7 @@ def test_option_builds_the_term(tmp_path):
                 walls=[dict(box_m=[-0.3, 0, -0.3, 1.0]), dict(box_m=[1, 1.3, -0.3, 1.0]),
                        dict(box_m=[-0.3, 1.3, -0.3, 0])])
     assert MPSModel(NearField(**base, shifting=None)).shifting is None
-    m = MPSModel(NearField(**base))  # on by default (README "Near-field defaults")
+    m = MPSModel(NearField(**base))  # on by default (mps/README.md "How the defaults were chosen")
     assert m.shifting.coefficient == 2.0 and m.shifting.max_shift_ratio == 0.1
     for _ in range(5):
         m.step()

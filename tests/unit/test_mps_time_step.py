@@ -1,4 +1,4 @@
-"""The time step (mps/model.py ``_dt``, README "Time step"): dt = min(alpha_dt d0 / max|u|, dt_max) with alpha_dt =
+"""The time step (mps/model.py ``_dt``, mps/README.md "Time step"): dt = min(alpha_dt d0 / max|u|, dt_max) with alpha_dt =
 ``numerics.courant`` (seed eq 12), and dt_max itself never above SURFACE_WAVE_FRACTION of the period of the lattice's
 shortest surface wave, T_s = 2 sqrt(pi d0 / g), whatever the Courant number."""
 
@@ -74,7 +74,7 @@ def test_run_extremes_reach_probes_attributes():
 
 
 def test_tension_floor_is_built_from_the_water_height():
-    """pressure.tension_floor (README "Spray and tension"): p >= -f rho g H0, H0 the initial water's height range
+    """pressure.tension_floor (mps/README.md "Spray and tension"): p >= -f rho g H0, H0 the initial water's height range
     (here 5 rows of 0.02 m: 0.1 m); not built with the clamp of negative pressures or when null."""
     m = MPSModel(_tank())
     assert m.p_floor == pytest.approx(-10.0 * 1000.0 * 9.81 * 0.1, rel=1e-9)

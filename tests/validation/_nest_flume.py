@@ -25,7 +25,7 @@ steps per run (~70 s on one thread); ``FULL`` (``-m long``): the same waves at d
 90) -- a resolution step, the CI case already being the issue's statement (2 L); ~1 670 steps per run (~2 min).
 Until 2026-12-21 both ran at dt 1.65 / 1.24 ms, the celerity bound alpha_dt d0 / sqrt(g H) the model had then
 (3 933 / 5 243 steps); at 4 ms the three CI realisations gave the same heights within their scatter (the
-measured levels in test_coupling_nest_mps.py and test_coupling_nest_mps_piston_biesel.py; README "Time step").
+measured levels in test_coupling_nest_mps.py and test_coupling_nest_mps_piston_biesel.py; mps/README.md "Time step").
 
 Realisations (since 2026-12-19): one run is one chaotic realisation of the particle field, and at CI size a
 3-period window at one gauge scatters by sd 0.02-0.04 from run to run (five runs per kind and setting,

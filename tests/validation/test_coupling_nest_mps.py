@@ -23,7 +23,7 @@ levels MEASURED_CI are the means of all six realisations of the two installs (fl
 0.889 / 0.892); GUARD_MARGIN unchanged.  The 10 % target at 2 L is met by the flexible wall in both sets.
 Five realisations per setting (dt_max 1.9-2.1 ms, clamp off / on): flexible 0.921 / 0.918 at 1 L (sd 0.023 /
 0.044), 0.959 / 0.939 at 2 L (sd 0.032 / 0.041); piston 0.894 / 0.888 (sd 0.019 / 0.042), 0.901 / 0.898 (sd
-0.037 / 0.014): the clamp makes no difference here beyond the scatter (README "Why no clamp").
+0.037 / 0.014): the clamp makes no difference here beyond the scatter (mps/README.md "Why no clamp").
 Re-measured 2026-12-21 evening after two round-off-level changes (other realisations of the same physics): the
 neighbour list reused while it holds (4a86613; ``-n 0 -s``, this box's install) and then the PPE solvers' row sums
 in four partial sums (2784a24; a fresh clone's ``.ci/run`` with ``-rP``):
@@ -35,7 +35,7 @@ MEASURED_CI then: the means of the twelve realisations of the four sets (flexibl
 0.027 / 0.031; Biesel piston 0.949 / 0.933, sd 0.027 / 0.025); the flux-matched piston's CI runs are behind
 ``-m long`` since (its module doc).
 Re-measured 2026-12-21 night at dt_max 4 ms after the model dropped the celerity bound alpha_dt d0 / sqrt(g H)
-(README "Time step"; before, that bound held dt at 1.65 ms in CI and 1.24 ms in FULL): ~1 620 steps per CI run
+(mps/README.md "Time step"; before, that bound held dt at 1.65 ms in CI and 1.24 ms in FULL): ~1 620 steps per CI run
 instead of 3 933, ~70 s on one thread instead of ~150 (two runs at a time, idle box).  Two sets of three (dt_max
 3.9 / 4.0 / 4.1 ms, the realisations the tests run, and 3.85 / 3.95 / 4.05 ms; one thread, ``_nest_flume.realisations``):
   CI   flexible 1 L 0.950 (0.952, 0.973, 0.926), 2 L 0.960 (1.024, 0.922, 0.935)
@@ -50,7 +50,7 @@ projections of the lattice's divergence error, less noise).  MEASURED_CI / MEASU
 With the paddle guard (58ba832, mps/kernels/paddle_guard.py) the 4.1 ms realisation changed (the guard acted in
 it; the other two repeat to the bit): flexible 1 L 0.952 (was 0.926), 2 L 0.935; Biesel piston 0.918 / 0.942 (was
 0.936 / 0.938); set means flexible 0.959 / 0.960, Biesel piston 0.940 / 0.932 (fresh clone, .ci/run -rP).
-At Courant 0.4 (numerics.courant, the default since 2026-12-21 night, README "Why Courant 0.4"): at 0.2 the
+At Courant 0.4 (numerics.courant, the default since 2026-12-21 night, mps/README.md "Why Courant 0.4"): at 0.2 the
 particle-speed bound had set dt in 15 of the 1 621 steps of the 4.0 ms flexible run (spray at up to 0.557 m/s) and
 in 1 of the Biesel piston's; at 0.4 in none, so every realisation is new (one thread, ``_nest_flume.realisations``):
   CI   flexible 1 L 0.941 (0.956, 0.937, 0.929), 2 L 0.910 (0.930, 0.910, 0.889)
@@ -75,7 +75,7 @@ test_coupling_nest_mps_piston_biesel.py); the flux-matched piston is the farthes
 History (single realisations before 2026-12-19):
 
 Which is closer (2026-12-18 evening, the pressure stage at r_k, numerics.pressure_stage_theta = 0, the default
-since; README "Why the pressure stage at r_k"): the flexible wall at both gauges, 0.979 / 0.925 against the
+since; mps/README.md "Why the pressure stage at r_k"): the flexible wall at both gauges, 0.979 / 0.925 against the
 piston's 0.858 / 0.835 at 1 L / 2 L -- the gap is Biesel's: the flux-matched piston feeds only the depth mean of
 the far field's velocity and makes (H/S)_Biesel / kh = 0.943 of its height (evanescent modes take the rest of
 the flux), the flexible wall feeds the Nwogu profile.  The flexible wall meets the 10 % target at CI size; the
@@ -100,12 +100,12 @@ H_mps / H_far at 1 L, 2 L (far field 28.2, 28.0 mm):
   CI   flexible 0.410, 0.298;  piston 0.493, 0.307   (reproduced to the digit in three runs)
   CI   after the dt celerity bound, high-passed absorption and numba AMG (seeded, runs repeat to the bit;
        3 933 steps): flexible 0.548, 0.395;  piston 0.516, 0.302
-  CI   with the corrected gradient (the default since 2026-12-12; README "Near-field defaults"): flexible
+  CI   with the corrected gradient (the default since 2026-12-12; mps/README.md "How the defaults were chosen"): flexible
        0.865, 0.666 (H_mps 24.4 / 18.7 mm); the MPS mean level now -1.2 / +0.1 mm
   CI   corrected gradient with its repulsion outside the corrective matrix and the eigenvalue floor
        (2026-12-16, 3 933 steps): flexible 0.898, 0.625 (H_mps 25.3 / 17.5 mm)
-  CI   with particle shifting and the repulsion at s = 1 (the defaults since 2026-12-18; README "Near-field
-       defaults"): flexible 0.851, 0.822; piston 0.865, 0.807 -- at 2 L the flexible wall is closer, at 1 L the
+  CI   with particle shifting and the repulsion at s = 1 (the defaults since 2026-12-18; mps/README.md "How the
+       defaults were chosen"): flexible 0.851, 0.822; piston 0.865, 0.807 -- at 2 L the flexible wall is closer, at 1 L the
        piston (by less than the +-0.07 scatter of one realisation); FULL (-m long) flexible 0.927, 0.869; piston
        0.870, 0.828 -- the flexible wall closer at both gauges, as Biesel's factor says it should be
   CI   after a203c74 (the AMG hierarchy rebuilt by excess iterations: another realisation, 2026-12-18 evening):

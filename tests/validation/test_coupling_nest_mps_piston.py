@@ -27,7 +27,7 @@ tests/unit/test_coupling_stroke.py (V = U, drift, ramp) and the piston case of
 tests/validation/test_coupling_drift.py (50 irregular waves through the near field).  The CI size is kept here,
 behind the marker, with its measured level.
 
-2026-12-21 night, dt_max 4 ms (the model's celerity bound dropped: README "Time step"), one set of three (3.9 / 4.0
+2026-12-21 night, dt_max 4 ms (the model's celerity bound dropped: mps/README.md "Time step"), one set of three (3.9 / 4.0
 / 4.1 ms, one thread): 1 L 0.905 (0.946, 0.890, 0.881), 2 L 0.901 (0.965, 0.886, 0.851) -- still on the 10 % edge,
 a little above the 1.65 ms sets; the guard keeps their lower levels (one set of three, with a single run's sd of
 0.035-0.058 here, is too few to raise it).  FULL at 4 ms (three realisations, with the paddle guard of 58ba832):

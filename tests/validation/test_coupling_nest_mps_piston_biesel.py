@@ -22,7 +22,7 @@ difference, ~0.02, is about one standard error of the six-run means).
 Re-measured 2026-12-21 evening after the neighbour-list reuse (4a86613) and the PPE row sums (2784a24), round-off
 changes (numbers in test_coupling_nest_mps.py's module doc): CI 1 L 0.966 / 0.955, 2 L 0.958 / 0.923 -- met; over
 the twelve realisations of the four sets 0.949 / 0.933 (the guard's level then), flexible 0.912 / 0.951.
-Re-measured 2026-12-21 night at dt_max 4 ms, the model's celerity bound dropped (README "Time step"; the single
+Re-measured 2026-12-21 night at dt_max 4 ms, the model's celerity bound dropped (mps/README.md "Time step"; the single
 runs in test_coupling_nest_mps.py's module doc): over six CI realisations 1 L 0.947, 2 L 0.948 (flexible 0.955 /
 0.954) -- met; FULL (three) 0.940 / 0.981 (flexible 0.989 / 0.946).  The guard's levels then.
 At Courant 0.4 (the default since 2026-12-21 night; new realisations): CI 1 L 0.935, 2 L 0.918 (flexible 0.941 /

@@ -12,7 +12,7 @@ shifting and repulsion s = 1 (the defaults since 2026-12-18), 0.162 and 0.148 wi
 iterations (2026-12-18: 0.1619 / 0.1481 in 803 steps against 0.1613 / 0.1480 in 804: another realisation;
 0.168 and 0.157 with the pressure stage at r_k (numerics.pressure_stage_theta = 0, the default since 2026-12-18
 evening: 812 steps); 0.183 and 0.161 without the clamp of negative pressures (pressure.clamp_negative =
-false, the default since 2026-12-19: 862 steps; the price of the clamp's removal, README 'Why no clamp'); 0.183 and
+false, the default since 2026-12-19: 862 steps; the price of the clamp's removal, mps/README.md 'Why no clamp'); 0.183 and
 0.168 at Courant 0.4 (numerics.courant, the default since 2026-12-21 night: 397 steps; MEASURED below).  The target test is therefore ``xfail(strict=True)``: it turns red the day it starts
 to pass, so the target can be claimed.  A plain regression guard holds the measured level with a small margin.
 For scale: Koshizuka & Oka's own MPS curve scores 0.161 / 0.148 against the same points (the issue's "16 %"),

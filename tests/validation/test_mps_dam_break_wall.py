@@ -24,7 +24,7 @@ Corrected-gradient default (2026-12-16: repulsion s = 2 outside the corrective m
 through the right wall at 0.42 s; floor 0.75: through the wall at 1.47 s (388 m/s); floor 1.0 (C_i <= D I):
 7.3 m/s, clean, but it gives up most of the standing-wave gain (0.75 per period); antisymmetric 10.0 m/s, eq 13
 7.7 m/s.  s = 2 / floor 0.5 stays the default because it is the only setting measured that runs
-cases/dam_break.yaml and cases/harbour.yaml through (README "Near-field defaults").
+cases/dam_break.yaml and cases/harbour.yaml through (mps/README.md "How the defaults were chosen").
 After 748dffa (same day: faster neighbour search, AMG threshold, the wall contact guard of
 mps/kernels/wall_guard.py): 1 505 steps, min dt 6.6e-4 s, max fluid speed 9.09 m/s, fluid 800/800; P1 impact
 at t sqrt(g/H) = 2.499, first-impact raw peak 1.038 at 2.750 (smoothed 0.411), mean over [3, 6] 0.380.  The

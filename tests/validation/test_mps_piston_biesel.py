@@ -116,12 +116,12 @@ TARGET = 0.05
 # first-harmonic heights within the +-0.05 scatter of a realisation (1 L: 0.792 top, 0.843-0.870 volume; at dt_max
 # 0.9 ms 0.915 top, 0.878-0.943 volume); the top gauge sits 0.2-0.3 d0 below the volume level, a constant that
 # cancels in H.  Not the cause of the low ratios; the gauge stays.
-# With the pressure stage at r_k (numerics.pressure_stage_theta = 0, the default since 2026-12-18 evening; README "Why
+# With the pressure stage at r_k (numerics.pressure_stage_theta = 0, the default since 2026-12-18 evening; mps/README.md "Why
 # the pressure stage at r_k"): (2.0, 15) 0.952, H(1.5 L)/H(0.5 L) 0.896 (a first run with the paddle at t + dt during
 # the pressure stage: 0.964, 0.998) -- inside 5 %, by a margin smaller than one realisation's scatter; after
 # c068a5c (Cholesky coarse inverse: new round-off, another realisation) 0.928, H(1.5 L)/H(0.5 L) 0.920 (0.5 L:
 # 1.02 of Biesel) -- outside again: mean of the three theta = 0 runs 0.948, on the 5 % edge
-# Without the clamp of negative pressures (pressure.clamp_negative = false, the default since 2026-12-19; README "Why
+# Without the clamp of negative pressures (pressure.clamp_negative = false, the default since 2026-12-19; mps/README.md "Why
 # no clamp"): (2.0, 15) 0.949 at dt_max 1 ms; the CI case now runs three realisations (REALISATIONS_DT_MAX) and is
 # judged by their mean: 0.929 / 0.912 / 0.956 at dt_max 0.90 / 0.925 / 0.95 ms, mean 0.933 (H(1.5 L)/H(0.5 L)
 # 1.004 / 0.945 / 0.938) -- the 5 % target missed by 1.7 %.  -m long without the clamp (same night, one thread, two
@@ -230,7 +230,7 @@ _RESULTS: dict[tuple[float, int], tuple[float, float, float]] = {}  # one run pe
 #: strict verdict on every round-off change.  Until 2026-12-21 the model's celerity bound 0.2 d0 / sqrt(g H) =
 #: 0.92-0.95 ms set dt at h = 0.05 m, d0 = 3.3 mm, and 0.90 and 0.925 ms bound instead -- steps 2.5 % apart,
 #: negligible for the symplectic pressure stage (no time-step damping), enough to give another realisation; since
-#: (the bound dropped, README "Time step") all three set dt.  A longer step does not pay here: at dt_max 1.85 / 1.9 /
+#: (the bound dropped, mps/README.md "Time step") all three set dt.  A longer step does not pay here: at dt_max 1.85 / 1.9 /
 #: 1.95 / 2.0 ms (2026-12-21 night, one thread) the ratio was 0.907 / 0.922 / 0.898 / 0.861 (mean 0.897 against
 #: 0.933; ~27 s per run instead of ~55).  The long cases run once (1e-3 s).
 REALISATIONS_DT_MAX: dict[tuple[float, int], tuple[float, ...]] = {(2.0, 15): (0.90e-3, 0.925e-3, 0.95e-3)}

@@ -8,7 +8,7 @@ shape, A(t) = sum u_i phi_i / sum phi_i^2 with phi = sin(kx) cosh(kz), whose pea
 amplitude ratio per period.  Physical damping (nu = 1e-6 m^2/s, boundary layers included) is below 0.1 % per
 period, so everything measured is numerical.
 
-Since 2026-12-12 the default gradient is the corrected one (README "Near-field defaults"): 0.937 per period and
+Since 2026-12-12 the default gradient is the corrected one (mps/README.md "How the defaults were chosen"): 0.937 per period and
 a period 2.0 % short in this test (2 periods, 2 638 steps) in its first form; 0.884 and 2.4 % short since
 2026-12-16 (repulsion outside the corrective matrix, eigenvalue floor: the form that runs the harbour and
 dam-break cases through; the 3-period study run of benchmarks/mps_standing_wave_study.py gives 0.953 with it --
