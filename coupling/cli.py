@@ -28,6 +28,7 @@ import importlib
 import inspect
 import shutil
 import sys
+import warnings
 from pathlib import Path
 
 from coupling.errors import SceneError
@@ -263,8 +264,15 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+def _one_line_warning(message, category, filename, lineno, line=None) -> str:
+    """Warnings as one line on stderr ("warning: ..."), without the source line of the library that raised them
+    (a scene check warns from inside pydantic's validator)."""
+    return f"warning: {message}\n"
+
+
 def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
+    warnings.formatwarning = _one_line_warning
     return int(args.func(args))
 
 

@@ -255,3 +255,18 @@ def test_validate_notes_a_paddle_room_longer_than_its_flat_bed(capsys):
     out = capsys.readouterr().out
     assert ("note: near_field.wavemaker.max_forward_m = 0.35 m is more than the flat bed in front of the paddle "
             "(0.3 m)") in out
+
+
+def test_warnings_print_as_one_line():
+    """A scene check's warning reaches the user as one 'warning: ...' line, without the pydantic source line it
+    was raised from (real CLI, real schema, in a subprocess: pytest records warnings instead of printing them)."""
+    import subprocess
+    from pathlib import Path
+
+    case = Path(__file__).resolve().parents[2] / "cases" / "mase_kirby_1992.yaml"
+    p = subprocess.run([sys.executable, "-m", "coupling.cli", "validate", str(case)], capture_output=True, text=True,
+                       env={**os.environ, "PYTHONWARNINGS": "default"})
+    assert p.returncode == 0
+    assert p.stdout.startswith(f"{case}: ok (mase_kirby_1992: far_field 790 s)")
+    assert p.stderr.splitlines() == [p.stderr.strip()] and p.stderr.startswith("warning: far_field.wavemaker: kh = ")
+    assert "pydantic" not in p.stderr
