@@ -58,6 +58,21 @@ def k_model(omega: float, h: float, equations: str = "nwogu", g: float = G) -> f
     return float(brentq(lambda k: float(omega_model(k, h, equations, g)) - omega, 1e-12, hi, xtol=1e-14))
 
 
+def k_model_array(omega, h, equations: str = "nwogu", g: float = G) -> np.ndarray:
+    """:func:`k_model` for arrays of omega and h (broadcast), in closed form: with K = (kh)^2, W = omega^2 h / g,
+    A1 = -(alpha + 1/3), A2 = -alpha, the relation above reads W (1 + A2 K) = K (1 + A1 K), whose positive root is
+    K = [-(1 - A2 W) + sqrt((1 - A2 W)^2 + 4 A1 W)] / (2 A1)  (nswe: K = W)."""
+    W = np.asarray(omega, dtype=float) ** 2 * np.asarray(h, dtype=float) / g
+    h = np.asarray(h, dtype=float)
+    if equations == "nswe":
+        return np.sqrt(W) / h
+    a = alpha_of()
+    A1, A2 = -(a + 1.0 / 3.0), -a
+    b = 1.0 - A2 * W
+    K = 2.0 * W / (b + np.sqrt(b * b + 4.0 * A1 * W))  # the root above, rationalised (no cancellation for small W)
+    return np.sqrt(K) / h
+
+
 def phase_speed_error(omega: float, h: float, equations: str = "nwogu", g: float = G) -> float:
     """Relative phase-speed error (c_model - c_airy)/c_airy at angular frequency omega, depth h."""
     ka = k_airy(omega, h, g)

@@ -312,6 +312,8 @@ class BoussinesqModel:
             t, e = w.record()
             f, amp, ph = wavemaker.record_components(t, e, w.f_min_hz, w.f_max_hz)
             om = 2 * math.pi * f
+            if w.record_x_m is not None:
+                ph = ph + wavemaker.phase_advance(om, self.opt.depth_at, w.x_m, w.record_x_m, eqs, g)
             om_ref = 2 * math.pi * f[np.argmax(amp)]
         else:
             fmin = w.f_min_hz or 0.5 / w.tp_s

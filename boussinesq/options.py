@@ -84,6 +84,10 @@ class TimeSeriesWaves(_Strict):
     type: Literal["time_series"]
     x_m: float
     eta_file: FilePath = Field(description="incident elevation record (CSV time_s, eta_m or netCDF eta(time))")
+    record_x_m: float | None = Field(
+        None, description="where the record was measured [m], at or down-wave of x_m: each component's phase is "
+                          "advanced by the model's int k dx from x_m to there, so the generated train reproduces the "
+                          "record at that point (linear waves); default: the record is generated at x_m")
     f_min_hz: float = Field(gt=0)
     f_max_hz: float = Field(gt=0)
     width_factor: float = Field(0.5, gt=0, le=2.0)
@@ -334,6 +338,14 @@ class FarField(_Strict):
                     dts = np.diff(t)
                     if np.ptp(dts) > 1e-6 * dts.mean():
                         raise ValueError("wavemaker.eta_file: sampling must be uniform")
+                    if w.record_x_m is not None:
+                        if not w.x_m <= w.record_x_m <= hi:
+                            raise ValueError(f"wavemaker.record_x_m: must lie between x_m ({w.x_m} m) and the domain's "
+                                             f"end ({hi} m)")
+                        xs = np.linspace(w.x_m, w.record_x_m, 64)
+                        if float(np.min(self.depth_at(xs))) <= 0:
+                            raise ValueError(f"wavemaker.record_x_m: the bed between x_m and {w.record_x_m} m "
+                                             "rises above the still water")
                     if w.f_max_hz > 0.5 / dts.mean():
                         raise ValueError(f"wavemaker.f_max_hz: above the record's Nyquist frequency "
                                          f"{0.5 / dts.mean():.4g} Hz")

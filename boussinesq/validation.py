@@ -1,4 +1,5 @@
-"""Comparison of far-field gauge records with laboratory windows (Beji-Battjes / Luth bar, Hansen-Svendsen).
+"""Comparison of far-field gauge records with laboratory windows (Beji-Battjes / Luth bar, Hansen-Svendsen,
+Mase-Kirby).
 
 Scores (issue 3):
 * ONE global time offset tau for all gauges together: minimises sum_g sum_j (eta_model(t_j + tau) - eta_lab_j)^2
@@ -6,6 +7,11 @@ Scores (issue 3):
 * per gauge: normalised RMS error  rms(eta_model - eta_lab) / rms(eta_lab);
 * per gauge: harmonic amplitudes 1..3 of the lab window and of the model over the same window (least squares
   fit of mean + sum_n a_n cos(n omega t) + b_n sin(n omega t)).
+
+Irregular waves (Mase & Kirby 1992): a model gauge and the lab gauge at the same depth carry the same wave train
+(the wavemaker is driven by the lab's offshore record), shifted by the travel time: :func:`record_lag` finds the
+shift by cross-correlation, :func:`aligned_windows` cuts the same stretch of both, and :func:`wave_shape` gives
+the skewness and asymmetry of a record.
 """
 
 from __future__ import annotations
@@ -72,3 +78,48 @@ def score(model_t, model_eta: dict, lab: dict, t_range, period):
         nrms[k] = float(np.sqrt(np.mean((m - e) ** 2)) / np.sqrt(np.mean(e**2)))
         harm[k] = (harmonics(t, e, period), harmonics(t, m, period))
     return tau, nrms, harm
+
+
+def record_lag(model: np.ndarray, lab: np.ndarray, dt: float, max_lag_s: float) -> tuple[float, float]:
+    """(lag [s], correlation) of the shift |lag| <= max_lag_s that maximises the correlation of model(t + lag)
+    with lab(t), both sampled every dt from the same origin (means removed; lag to the sample)."""
+    a = np.asarray(model, float) - np.mean(model)
+    b = np.asarray(lab, float) - np.mean(lab)
+    best = (0.0, -np.inf)
+    m = int(round(max_lag_s / dt))
+    for k in range(-m, m + 1):
+        x, y = (a[k:], b) if k >= 0 else (a, b[-k:])
+        n = min(x.size, y.size)
+        if n < 16:
+            continue
+        x, y = x[:n], y[:n]
+        r = float(np.dot(x, y) / np.sqrt(np.dot(x, x) * np.dot(y, y)))
+        if r > best[1]:
+            best = (k * dt, r)
+    return best
+
+
+def aligned_windows(model: np.ndarray, lab: np.ndarray, dt: float, lag_s: float, t_skip_s: float):
+    """The model record from t_skip_s on and the lab record over the same stretch of the wave train (lab time =
+    model time - lag), both cut to the length they share."""
+    k = int(round(lag_s / dt))
+    i0 = int(round(t_skip_s / dt))
+    j0 = i0 - k
+    if j0 < 0:
+        raise ValueError("t_skip_s is shorter than the lag")
+    if j0 >= len(lab) or i0 >= len(model):
+        raise ValueError("t_skip_s leaves no overlap")
+    n = min(len(model) - i0, len(lab) - j0)
+    return np.asarray(model[i0:i0 + n], float), np.asarray(lab[j0:j0 + n], float)
+
+
+def wave_shape(eta: np.ndarray) -> tuple[float, float]:
+    """(skewness, asymmetry) of an elevation record: <e^3>/<e^2>^(3/2) and the same of its Hilbert transform
+    (Kennedy et al. 2000's measures: skewness > 0 for peaked crests, asymmetry < 0 for fronts steeper than backs),
+    mean removed."""
+    from scipy.signal import hilbert
+
+    e = np.asarray(eta, float) - np.mean(eta)
+    m2 = float(np.mean(e * e))
+    hx = np.imag(hilbert(e))
+    return float(np.mean(e ** 3)) / m2 ** 1.5, float(np.mean(hx ** 3)) / m2 ** 1.5

@@ -83,6 +83,21 @@ def record_components(t, eta, f_min, f_max):
     return f[sel], amp, phase
 
 
+def phase_advance(omega, depth_at, x0: float, x1: float, equations: str, g: float) -> np.ndarray:
+    """int_{x0}^{x1} k(omega, h(x)) dx per component (the model's dispersion, trapezoidal rule on steps of at most
+    h/4 and 1/40 of the shortest wavelength): the phase a linear wave travelling +x gains from x0 to x1.  A source
+    at x0 driven by sin(omega t + p + this) makes sin(omega t + p) at x1."""
+    omega = np.asarray(omega, dtype=float)
+    if x1 <= x0:
+        return np.zeros_like(omega)
+    hmin = float(np.min(depth_at(np.linspace(x0, x1, 256))))
+    kmax = float(np.max(dispersion.k_model_array(omega, hmin, equations, g)))
+    n = int(np.ceil((x1 - x0) / min(hmin / 4.0, 2 * math.pi / kmax / 40.0))) + 1
+    x = np.linspace(x0, x1, n)
+    k = dispersion.k_model_array(omega[:, None], np.asarray(depth_at(x), dtype=float)[None, :], equations, g)
+    return np.trapezoid(k, x, axis=1)
+
+
 class SolitaryProfile:
     """The solitary wave of the (continuous) weakly nonlinear Nwogu equations, travelling at speed C.
 

@@ -180,7 +180,8 @@ def fake_solvers(monkeypatch, fake_scene_class):
 # ended ~200 s apart, 1 292 s for the suite).
 _LONGEST_FIRST = ("validation/test_coupling_nest_mps.py", "validation/test_coupling_nest_mps_piston_biesel.py",
                   "validation/test_nest_goda.py",
-                  "validation/test_mps_piston_biesel.py", "validation/test_mps_absorption.py",
+                  "validation/test_mps_piston_biesel.py", "validation/test_bous_mase_kirby.py",
+                  "validation/test_mps_absorption.py",
                   "validation/test_mps_weir.py")
 
 

@@ -2,6 +2,7 @@
 
 import math
 
+import numpy as np
 import pytest
 from pydantic import ValidationError
 
@@ -57,3 +58,50 @@ def test_bathymetry_file_csv(tmp_path):
     p.write_text("x_m,depth_m\n0,0.5\n10,0.3\n20,0.3\n")
     f = make(bathymetry=None, bathymetry_file=p)
     assert float(f.depth_at(5.0)) == pytest.approx(0.4)
+
+
+def _record(tmp_path):
+    p = tmp_path / "rec.csv"
+    p.write_text("time_s,eta_m\n" + "\n".join(f"{0.1 * i:.1f},{0.001 * math.sin(0.5 * i):.6f}" for i in range(64)))
+    return p
+
+
+@pytest.mark.parametrize("rx, bath, msg", [
+    (3.0, None, "record_x_m: must lie between x_m"),
+    (25.0, None, "record_x_m: must lie between x_m"),
+    (15.0, [[0, 0.4], [10, 0.4], [12, -0.05], [20, -0.05]], "rises above the still water"),
+])
+def test_record_x_bad_input(tmp_path, rx, bath, msg):
+    kw = dict(wavemaker={"type": "time_series", "x_m": 5.0, "record_x_m": rx, "eta_file": _record(tmp_path),
+                         "f_min_hz": 0.2, "f_max_hz": 2.0})
+    if bath is not None:
+        kw.update(bathymetry=bath, wet_dry={"min_depth_m": 0.001})
+    with pytest.raises(ValidationError) as e:
+        make(**kw)
+    assert msg in str(e.value)
+
+
+def test_k_model_array_equals_the_root_finder():
+    om = [0.05, 0.7, 3.0, 6.28, 12.6, 40.0]
+    for h in (0.02, 0.47, 12.0):
+        for eq in ("nwogu", "fully_nonlinear", "nswe"):
+            ka = dispersion.k_model_array(om, h, eq)
+            kb = [dispersion.k_model(o, h, eq) for o in om]
+            assert ka == pytest.approx(kb, rel=1e-12)
+
+
+def test_phase_advance_is_the_integral_of_k():
+    from boussinesq.wavemaker import phase_advance
+
+    om = [2.0, 6.28]
+    flat = phase_advance(om, lambda x: 0.47 + 0 * np.asarray(x, float), 1.0, 11.0, "nwogu", 9.81)
+    assert flat == pytest.approx([10.0 * dispersion.k_model(o, 0.47) for o in om], rel=1e-12)
+
+    def slope(x):
+        return 0.5 - 0.02 * np.asarray(x, float)
+
+    from scipy.integrate import quad
+
+    ref = [quad(lambda x: dispersion.k_model(o, float(slope(x))), 0.0, 10.0, epsabs=1e-12)[0] for o in om]
+    assert phase_advance(om, slope, 0.0, 10.0, "nwogu", 9.81) == pytest.approx(ref, rel=1e-6)
+    assert phase_advance(om, slope, 4.0, 4.0, "nwogu", 9.81) == pytest.approx([0.0, 0.0])
