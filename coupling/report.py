@@ -14,6 +14,9 @@
   (the far field has none, see coupling.pipeline);
 * ``DIR/snapshots/particles_*.nc`` (optional): up to four particle snapshots are plotted.
 
+(A far-field-only run, whose ``DIR/probes.nc`` holds the far field's gauges, gets their table and plots instead:
+``coupling.report_far_field``.)
+
 and writes into ``DIR/report/``: ``gauges.png``, ``overtopping.png``, ``snapshots.png`` (if any),
 ``summary.md`` and ``summary.csv`` with, per counter: incident Hm0 and T_m-1,0 at the toe, toe
 depth, seabed slope, freeboard Rc, the simulated mean rate q with its 95 % interval (bootstrap over
@@ -625,7 +628,19 @@ def make_report(out_dir: str | Path, *, toe: str | None = None, freeboard_m: flo
     probes.nc or no overtopping counter.  Keyword arguments override what is read from the run:
     ``hm0_m`` / ``tm10_s`` the spectral toe values; ``wave_height_m`` / ``period_s`` the height and
     period given to the formulas; ``regular`` the wave type (None = from the scene's far-field
-    wavemaker, see the module docstring)."""
+    wavemaker, see the module docstring).  A far-field-only run (no near field) gets the far field's gauge table
+    and plots instead (``coupling.report_far_field``; only ``skip_s`` applies)."""
+    probes = _open(Path(out_dir) / "probes.nc")
+    from coupling import report_far_field as rff
+
+    if probes is not None and rff.is_far_field_run(probes):
+        given = [k for k, v in dict(toe=toe, freeboard=freeboard_m, toe_depth=toe_depth_m, slope=seabed_slope,
+                                    wave_height=wave_height_m, period=period_s, regular=regular).items()
+                 if v is not None]
+        if given:
+            raise ValueError(f"{out_dir}: a far-field-only run has no overtopping; --{given[0].replace('_', '-')} "
+                             "does not apply")
+        return rff.write_far_field_report(out_dir, probes, skip_s)
     return write_run_report(analyse_run(out_dir, toe=toe, freeboard_m=freeboard_m, toe_depth_m=toe_depth_m,
                                         seabed_slope=seabed_slope, hm0_m=hm0_m, tm10_s=tm10_s, skip_s=skip_s,
                                         wave_height_m=wave_height_m, period_s=period_s, regular=regular))
