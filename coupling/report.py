@@ -634,12 +634,9 @@ def make_report(out_dir: str | Path, *, toe: str | None = None, freeboard_m: flo
     from coupling import report_far_field as rff
 
     if probes is not None and rff.is_far_field_run(probes):
-        given = [k for k, v in dict(toe=toe, freeboard=freeboard_m, toe_depth=toe_depth_m, slope=seabed_slope,
-                                    wave_height=wave_height_m, period=period_s, regular=regular).items()
-                 if v is not None]
-        if given:
-            raise ValueError(f"{out_dir}: a far-field-only run has no overtopping; --{given[0].replace('_', '-')} "
-                             "does not apply")
+        rff.refuse_overtopping_options(out_dir, toe=toe, freeboard_m=freeboard_m, toe_depth_m=toe_depth_m,
+                                       seabed_slope=seabed_slope, hm0_m=hm0_m, tm10_s=tm10_s,
+                                       wave_height_m=wave_height_m, period_s=period_s, regular=regular)
         return rff.write_far_field_report(out_dir, probes, skip_s)
     return write_run_report(analyse_run(out_dir, toe=toe, freeboard_m=freeboard_m, toe_depth_m=toe_depth_m,
                                         seabed_slope=seabed_slope, hm0_m=hm0_m, tm10_s=tm10_s, skip_s=skip_s,
@@ -1013,6 +1010,12 @@ def make_sweep_report(sweep_dir: str | Path, **kw) -> list[Path]:
 
     sweep_dir = Path(sweep_dir)
     dirs, skipped = sweep_members(sweep_dir)
+    first = _open(dirs[0] / "probes.nc")
+    from coupling import report_far_field as rff
+
+    if first is not None and rff.is_far_field_run(first):
+        rff.refuse_overtopping_options(sweep_dir, **kw)
+        return rff.write_far_field_sweep_report(sweep_dir, dirs, skipped, kw.get("skip_s"))
     written: list[Path] = []
     analyses = []
     for d in dirs:

@@ -19,7 +19,19 @@ import xarray as xr
 
 from coupling.formulas import spectral_parameters
 
+#: make_report's overtopping arguments and the CLI options that set them (refused for a far-field-only run)
+OVERTOPPING_OPTIONS = {"toe": "--toe", "freeboard_m": "--freeboard", "toe_depth_m": "--toe-depth",
+                       "seabed_slope": "--slope", "wave_height_m": "--wave-height", "period_s": "--period",
+                       "regular": "--regular/--irregular", "hm0_m": "hm0_m", "tm10_s": "tm10_s"}
+
 COLUMNS = ["gauge", "x_m", "h_m", "Hm0_m", "Tm10_s", "Tp_s", "mean_level_m", "Hm0_over_h", "skewness", "asymmetry"]
+
+
+def refuse_overtopping_options(where, **kw) -> None:
+    """One-line ValueError if any overtopping argument of make_report is set for a far-field-only run."""
+    given = [OVERTOPPING_OPTIONS.get(k, k) for k, v in kw.items() if v is not None and k != "skip_s"]
+    if given:
+        raise ValueError(f"{where}: a far-field-only run has no overtopping; {given[0]} does not apply")
 
 
 def is_far_field_run(probes: xr.Dataset) -> bool:
@@ -111,4 +123,57 @@ def write_far_field_report(out_dir: str | Path, probes: xr.Dataset, skip_s: floa
     lines += R._cost_lines([c for c in (R.run_cost("far field", probes),) if c is not None])
     (rep / "summary.md").write_text("\n".join(lines) + "\n")
     written.append(rep / "summary.md")
+    return written
+
+
+def write_far_field_sweep_report(sweep_dir: str | Path, dirs: list[Path], skipped: list[str],
+                                 skip_s: float | None = None) -> list[Path]:
+    """A sweep of far-field-only runs (e.g. over ``far_field.dx_m`` or the breaking model): each member's report
+    as :func:`write_far_field_report`, and in ``SWEEP_DIR/report`` the members side by side: ``far_field_members.csv``
+    (one row per member and gauge: the values it was given, then COLUMNS, then its wall time) and ``summary.md``
+    (Hm0 per gauge and member, and each member's cost).  Members must carry the same gauges."""
+    from coupling import report as R
+
+    sweep_dir = Path(sweep_dir)
+    varied = R.sweep_varied(sweep_dir)
+    members = []
+    for d in dirs:
+        probes = R._open(d / "probes.nc")
+        if probes is None or not is_far_field_run(probes):
+            raise ValueError(f"{d}: not a far-field-only run (members of one sweep must be of one kind)")
+        members.append((d, probes))
+    names = [list(map(str, p["gauge"].values)) for _, p in members]
+    if any(n != names[0] for n in names):
+        raise ValueError(f"{sweep_dir}: the members' far-field gauges differ; compare members with the same gauges")
+    written: list[Path] = []
+    tables = []
+    for d, probes in members:
+        written += write_far_field_report(d, probes, skip_s)
+        t = probes["time"].values.astype(float)
+        ramp = float(((R._scene(probes).get("far_field") or {}).get("wavemaker") or {}).get("ramp_s") or 0.0)
+        tables.append(gauge_table(probes, skip_s if skip_s is not None else max(ramp, 0.1 * float(t[-1]))))
+    keys = sorted({k for v in varied.values() for k in v})
+    rdir = sweep_dir / "report"
+    rdir.mkdir(parents=True, exist_ok=True)
+    cost = [R.run_cost("far field", p) for _, p in members]
+    rows = [[d.name, *[varied.get(d.name, {}).get(k, "") for k in keys], *r, c["wall_s"] if c else None]
+            for (d, _), tab, c in zip(members, tables, cost) for r in tab]
+    R._write_csv(rdir / "far_field_members.csv", ["member", *keys, *COLUMNS, "wall_s"], rows, written)
+    label = [d.name + (" (" + ", ".join(f"{k} = {varied[d.name][k]}" for k in keys if k in varied.get(d.name, {}))
+                       + ")" if keys else "") for d, _ in members]
+    lines = [f"# {R._scene(members[0][1]).get('name', sweep_dir.name)}: far field, {len(members)} members", "",
+             "Hm0 [m] per gauge (columns: the members):", "",
+             "| gauge | x [m] | h [m] | " + " | ".join(label) + " |", "|---|---|---|" + "---|" * len(members)]
+    for k, g in enumerate(names[0]):
+        r0 = tables[0][k]
+        lines.append(f"| {g} | {r0[1]:.4g} | {r0[2]:.4g} | " + " | ".join(R._fmt(tab[k][3]) for tab in tables) + " |")
+    lines += ["", "| member | steps | wall [s] | wall per simulated s |", "|---|---|---|---|"]
+    for (d, _), c in zip(members, cost):
+        if c:
+            lines.append(f"| {d.name} | {c['steps']} | {R._fmt(c['wall_s'])} | {R._fmt(c['wall_per_sim_s'])} |")
+    lines += ["", "Per member: mNNN/report/summary.md; all gauges' columns: far_field_members.csv."]
+    if skipped:
+        lines += ["", "Not included (did not end ok): " + "; ".join(skipped)]
+    (rdir / "summary.md").write_text("\n".join(lines) + "\n")
+    written.append(rdir / "summary.md")
     return written

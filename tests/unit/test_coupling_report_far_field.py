@@ -59,3 +59,22 @@ def test_far_field_report_skip_beyond_the_record(tmp_path, capsys):
     assert main(["report", str(tmp_path), "--skip", "500"]) == 2
     assert "fewer than 16 gauge samples after --skip 500 s" in capsys.readouterr().err
     assert not (tmp_path / "report").exists()
+
+
+def test_far_field_sweep_report_side_by_side(tmp_path, capsys):
+    for k, H in enumerate((0.04, 0.02)):
+        (tmp_path / f"m{k:03d}").mkdir()
+        _write_run(tmp_path / f"m{k:03d}", H=H)
+    (tmp_path / "m002").mkdir()
+    (tmp_path / "sweep.csv").write_text("member,far_field.dx_m,status,exit_code,wall_s,message\n"
+                                        "m000,0.02,ok,0,2.0,\nm001,0.04,ok,0,1.0,\nm002,0.08,diverged,3,0.5,NaN\n")
+    assert main(["report", str(tmp_path)]) == 0
+    rows = list(csv.DictReader(open(tmp_path / "report" / "far_field_members.csv")))
+    assert [(r["member"], r["far_field.dx_m"], r["gauge"]) for r in rows] == \
+        [("m000", "0.02", "g1"), ("m000", "0.02", "g2"), ("m001", "0.04", "g1"), ("m001", "0.04", "g2")]
+    assert float(rows[2]["Hm0_m"]) == pytest.approx(math.sqrt(2) * 0.02, rel=0.01)
+    md = (tmp_path / "report" / "summary.md").read_text()
+    assert "m000 (far_field.dx_m = 0.02)" in md and "Not included (did not end ok): m002: diverged (NaN)" in md
+    assert (tmp_path / "m001" / "report" / "summary.md").is_file()
+    assert main(["report", str(tmp_path), "--slope", "0.1"]) == 2
+    assert capsys.readouterr().err.strip().endswith("a far-field-only run has no overtopping; --slope does not apply")
