@@ -28,6 +28,16 @@ Measured with the case as it is (dx = 0.02 m, Kennedy breaking; ``pytest -s`` pr
     0.2 the same as 0.4 to 0.1 %.  It shrinks with dx: at dx = 0.04 m (FUNWAVE-TVD's set-up resolution, 10 cells
     per 2 Hz wavelength) the 47 cm gauge read -22 %, at 0.01 m -1.8 % (120 s runs, source 10 m before the gauge):
     resolve the spectrum's upper tail with >= 20 cells per wavelength.
+Resolution (2026-12-24, ``flume-nest sweep cases/mase_kirby_1992.yaml --vary far_field.dx_m=0.04,0.02,0.01
+--workers 1`` then ``flume-nest report DIR``; Hm0 of the whole records, not aligned windows), error at 47 / 35 ... 15
+/ 10 / 7.5 / 5 / 2.5 cm:
+    dx 0.04 m: -17 / -22 ... -26 / -26 / -21 / -19 / -9 %, RMS 0.229, 42 s of wall;
+    dx 0.02 m: -3.7 / -6.4 ... -7.8 / -1.9 / +4.1 / +10.2 / +19.6 %, RMS 0.088, 116 s;
+    dx 0.01 m: -0.6 / -2.3 ... -2.7 / +5.8 / +13.9 / +20.8 / +29.4 %, RMS 0.119, 391 s.
+    So offshore the model converges onto the lab (within 3 % at 0.01 m), and what is left is Kennedy breaking
+    dissipating too little in the inner surf zone (Hm0/h > 0.6).  At the case's dx = 0.02 m the numerical damping
+    of the shoaling waves partly offsets it, which is why its RMS meets the target: the verdict at 0.02 m is not a
+    converged one.  Not tuned here (Kennedy et al. 2000's own parameters are the defaults).
 """
 
 from __future__ import annotations
