@@ -34,6 +34,19 @@
 # numba call and surfaced as a SystemError, which the runner did not treat as an interrupt, so probes.nc was not
 # written and the record was lost; the runner now finishes the step under way and writes the outputs on Ctrl-C
 # (coupling/runner.py _StopRequest).  The full 900 s with this scene: still to be run.
+# Full run (2026-12-24, this scene, 2 threads, sharing the box with tests and studies for most of it): the near field
+# ran the whole 900 s without a divergence (227 605 steps, 7 708 s of wall, 8.6 s per simulated second, 3.5e5
+# particle-steps/s, 6.9 PPE iterations per step).  `flume-nest report DIR --freeboard 1.5 --skip 30` over t = 30 ...
+# 900 s, 87 waves (toe Hm0 2.71 m, T_m-1,0 9.97 s over the nest window):
+#   q_crest 0.178 m3/s/m (95 % 0.133 ... 0.217, 69 of 87 waves overtop) = 0.64 of EurOtop 2018 (0.278, inside its
+#   90 % band 0.094 ... 0.463) and 1.13 of Goda 2009 (0.158); q_apron_end 0.170.  (The first 595 s gave 0.119 at a
+#   toe Hm0 of 2.43 m over its window: the far field's long waves grow over the record.)
+#   Water: 148 m3/m left over the weir, 144 came back through the pump; 1.2 m3/m of spray left over the top and
+#   0.25 behind the paddle (the behind_paddle outflow).  Mean level at the wall over four quarters of the window
+#   -49 / +134 / +169 / +65 mm, mid-flume -115 / +44 / +55 / -45 mm; the gauge at the paddle read -114 / +36 /
+#   -555 / -652 mm (not explained here: the other two gauges show no such drop).
+#   Wall: per-wave force peaks 240 kN/m (wave part 157, 0.79 of Goda 2000's 198.5), largest 540 kN/m at t = 763.8 s
+#   (2.3 of Goda: an impact); moment per wave 0.68 of Goda's, largest 2.5.
 # The water that overtops: over 900 s at q ~ 0.1 m3/s/m ~90 m3/m leave over the weir, far more than the volume make-up
 # (mps/wavemaker.py) can return (3.0 m of flat bed in front of the paddle at d0 = 0.15 m: 16 m3/m; the level would
 # sink by ~1.5 m over the record).  So (2026-12-23 late) this case returns the drained water with a return pump
