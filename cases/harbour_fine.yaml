@@ -33,7 +33,7 @@
 # s of wall per simulated second) and was then stopped by hand at ~700 s for time.  That Ctrl-C arrived inside a
 # numba call and surfaced as a SystemError, which the runner did not treat as an interrupt, so probes.nc was not
 # written and the record was lost; the runner now finishes the step under way and writes the outputs on Ctrl-C
-# (coupling/runner.py _StopRequest).  The full 900 s with this scene: still to be run.
+# (coupling/runner.py _StopRequest).  The full 900 s with this scene: below.
 # Full run (2026-12-24, this scene, 2 threads, sharing the box with tests and studies for most of it): the near field
 # ran the whole 900 s without a divergence (227 605 steps, 7 708 s of wall, 8.6 s per simulated second, 3.5e5
 # particle-steps/s, 6.9 PPE iterations per step).  `flume-nest report DIR --freeboard 1.5 --skip 30` over t = 30 ...
