@@ -12,32 +12,46 @@ from boussinesq.model import BoussinesqModel
 from boussinesq.options import FarField
 
 
-def test_bichromatic_record(tmp_path):
-    dt, n = 0.05, 1600  # 80 s record: bins of 1/80 Hz
-    t = np.arange(n) * dt
-    f1, f2 = 40 / 80, 56 / 80  # 0.5 Hz and 0.7 Hz
-    a1, a2 = 0.001, 0.0005  # small: bound (sum/difference) harmonics stay below 5 % of a2
-    eta = a1 * np.sin(2 * math.pi * f1 * t) + a2 * np.cos(2 * math.pi * f2 * t + 0.3)
+DT, N = 0.05, 1600  # 80 s record: bins of 1/80 Hz
+F1, F2 = 40 / 80, 56 / 80  # 0.5 Hz and 0.7 Hz
+A1, A2 = 0.001, 0.0005  # small: bound (sum/difference) harmonics stay below 5 % of A2
+T_FROM = 20.0  # s: the gauge record compared starts here
+
+
+def _record(tmp_path):
+    """(the bichromatic record eta(t), the CSV file holding it)."""
+    t = np.arange(N) * DT
+    eta = A1 * np.sin(2 * math.pi * F1 * t) + A2 * np.cos(2 * math.pi * F2 * t + 0.3)
     p = tmp_path / "incident.csv"
     p.write_text("time_s,eta_m\n" + "\n".join(f"{a:.6f},{b:.9e}" for a, b in zip(t, eta)))
-    opt = FarField(duration_s=100.0, x_min_m=0, x_max_m=30, dx_m=0.05, bathymetry=[[0, 0.5], [30, 0.5]],
-                   wavemaker={"type": "time_series", "x_m": 8.0, "eta_file": p, "f_min_hz": 0.3,
-                              "f_max_hz": 1.0, "ramp_s": 4.0},
+    return eta, p
+
+
+def _gauge(wavemaker, bathymetry, x_gauge):
+    """The flume (30 m, dx 0.05 m, 6 m sponges at both ends, 100 s) driven by ``wavemaker``: its gauge at x_gauge
+    over N samples from T_FROM on."""
+    opt = FarField(duration_s=100.0, x_min_m=0, x_max_m=30, dx_m=0.05, bathymetry=bathymetry, wavemaker=wavemaker,
                    sponges={"left": {"width_m": 6.0}, "right": {"width_m": 6.0}},
-                   gauges=[{"name": "g", "x_m": 11.0}], gauge_interval_s=dt)
+                   gauges=[{"name": "g", "x_m": x_gauge}], gauge_interval_s=DT)
     m = BoussinesqModel.from_options(opt)
     m.run()
     ds = m.outputs()["probes.nc"]
-    rec = ds.eta.sel(gauge="g").values[ds.time.values >= 20.0 - 1e-9][:n]
+    return ds.eta.sel(gauge="g").values[ds.time.values >= T_FROM - 1e-9][:N]
+
+
+def test_bichromatic_record(tmp_path):
+    _, p = _record(tmp_path)
+    rec = _gauge({"type": "time_series", "x_m": 8.0, "eta_file": p, "f_min_hz": 0.3, "f_max_hz": 1.0, "ramp_s": 4.0},
+                 [[0, 0.5], [30, 0.5]], 11.0)
     c = np.fft.rfft(rec) / rec.size
-    f = np.fft.rfftfreq(rec.size, dt)
+    f = np.fft.rfftfreq(rec.size, DT)
     amp = 2 * np.abs(c)
-    A1, A2 = amp[np.argmin(abs(f - f1))], amp[np.argmin(abs(f - f2))]
-    print(f"component amplitudes: {1000 * A1:.3f} mm (input 1.0), {1000 * A2:.3f} mm (input 0.5); "
+    a1, a2 = amp[np.argmin(abs(f - F1))], amp[np.argmin(abs(f - F2))]
+    print(f"component amplitudes: {1000 * a1:.3f} mm (input 1.0), {1000 * a2:.3f} mm (input 0.5); "
           f"largest other: {1000 * np.max(np.delete(amp, [40, 56])):.3f} mm")
-    assert A1 == pytest.approx(a1, rel=0.05)
-    assert A2 == pytest.approx(a2, rel=0.05)
-    assert np.max(np.delete(amp[1:], [39, 55])) < 0.05 * a2
+    assert a1 == pytest.approx(A1, rel=0.05)
+    assert a2 == pytest.approx(A2, rel=0.05)
+    assert np.max(np.delete(amp[1:], [39, 55])) < 0.05 * A2
 
 
 @pytest.mark.parametrize("bed", ["flat", "slope"])
@@ -47,26 +61,15 @@ def test_record_reproduced_at_record_x(tmp_path, bed):
     over a flat bed and over a 1:50 rise from 0.5 to 0.4 m).  Without it the gauge shows the same heights at other
     phases.  Measured: correlation with the record 0.9999 / 0.9995 (flat / slope), phase errors <= 0.03 rad; without
     record_x_m 0.24 / -0.01."""
-    dt, n = 0.05, 1600
-    t = np.arange(n) * dt
-    f1, f2 = 40 / 80, 56 / 80
-    eta = 0.001 * np.sin(2 * math.pi * f1 * t) + 0.0005 * np.cos(2 * math.pi * f2 * t + 0.3)
-    p = tmp_path / "incident.csv"
-    p.write_text("time_s,eta_m\n" + "\n".join(f"{a:.6f},{b:.9e}" for a, b in zip(t, eta)))
+    eta, p = _record(tmp_path)
     bath = [[0, 0.5], [30, 0.5]] if bed == "flat" else [[0, 0.5], [8.0, 0.5], [13.0, 0.4], [30, 0.4]]
     corr = {}
     for rx in (13.0, None):
         w = {"type": "time_series", "x_m": 8.0, "eta_file": p, "f_min_hz": 0.3, "f_max_hz": 1.0, "ramp_s": 4.0}
         if rx is not None:
             w["record_x_m"] = rx
-        opt = FarField(duration_s=100.0, x_min_m=0, x_max_m=30, dx_m=0.05, bathymetry=bath, wavemaker=w,
-                       sponges={"left": {"width_m": 6.0}, "right": {"width_m": 6.0}},
-                       gauges=[{"name": "g", "x_m": 13.0}], gauge_interval_s=dt)
-        m = BoussinesqModel.from_options(opt)
-        m.run()
-        ds = m.outputs()["probes.nc"]
-        rec = ds.eta.sel(gauge="g").values[ds.time.values >= 20.0 - 1e-9][:n]
-        ref = np.roll(eta, -int(round(20.0 / dt)))  # the record repeats every 80 s: model t = 20 s is record t = 20 s
+        rec = _gauge(w, bath, 13.0)
+        ref = np.roll(eta, -int(round(T_FROM / DT)))  # the record repeats every 80 s: model t = 20 s is record t = 20 s
         corr[rx] = float(np.corrcoef(rec, ref)[0, 1])
         if rx is not None:
             cm, cr = np.fft.rfft(rec), np.fft.rfft(ref)
