@@ -59,7 +59,21 @@ def gauge_table(probes: xr.Dataset, t_skip: float) -> list[list]:
     return rows
 
 
+def default_skip(probes: xr.Dataset) -> float:
+    """The window's start: the larger of the far-field wavemaker's ramp and 10 % of the record."""
+    from coupling import report as R
+
+    ramp = float((((R._scene(probes).get("far_field") or {}).get("wavemaker") or {}).get("ramp_s")) or 0.0)
+    return max(ramp, 0.1 * float(probes["time"].values[-1]))
+
+
 def write_far_field_report(out_dir: str | Path, probes: xr.Dataset, skip_s: float | None = None) -> list[Path]:
+    """The report of one far-field-only run (module docstring); returns the files written."""
+    return _write_report(out_dir, probes, skip_s)[0]
+
+
+def _write_report(out_dir: str | Path, probes: xr.Dataset, skip_s: float | None) -> tuple[list[Path], list[list]]:
+    """(files written, the gauge table) of one run's report."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -69,10 +83,8 @@ def write_far_field_report(out_dir: str | Path, probes: xr.Dataset, skip_s: floa
 
     out_dir = Path(out_dir)
     scene = R._scene(probes)
-    ff = scene.get("far_field") or {}
     t = probes["time"].values.astype(float)
-    ramp = float(((ff.get("wavemaker") or {}).get("ramp_s")) or 0.0)
-    t_skip = skip_s if skip_s is not None else max(ramp, 0.1 * float(t[-1]))
+    t_skip = skip_s if skip_s is not None else default_skip(probes)
     rows = gauge_table(probes, t_skip)
     rep = out_dir / "report"
     rep.mkdir(exist_ok=True)
@@ -123,7 +135,7 @@ def write_far_field_report(out_dir: str | Path, probes: xr.Dataset, skip_s: floa
     lines += R._cost_lines([c for c in (R.run_cost("far field", probes),) if c is not None])
     (rep / "summary.md").write_text("\n".join(lines) + "\n")
     written.append(rep / "summary.md")
-    return written
+    return written, rows
 
 
 def write_far_field_sweep_report(sweep_dir: str | Path, dirs: list[Path], skipped: list[str],
@@ -148,10 +160,9 @@ def write_far_field_sweep_report(sweep_dir: str | Path, dirs: list[Path], skippe
     written: list[Path] = []
     tables = []
     for d, probes in members:
-        written += write_far_field_report(d, probes, skip_s)
-        t = probes["time"].values.astype(float)
-        ramp = float(((R._scene(probes).get("far_field") or {}).get("wavemaker") or {}).get("ramp_s") or 0.0)
-        tables.append(gauge_table(probes, skip_s if skip_s is not None else max(ramp, 0.1 * float(t[-1]))))
+        files, table = _write_report(d, probes, skip_s)
+        written += files
+        tables.append(table)
     keys = sorted({k for v in varied.values() for k in v})
     rdir = sweep_dir / "report"
     rdir.mkdir(parents=True, exist_ok=True)
