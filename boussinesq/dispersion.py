@@ -62,8 +62,8 @@ def k_model_array(omega, h, equations: str = "nwogu", g: float = G) -> np.ndarra
     """:func:`k_model` for arrays of omega and h (broadcast), in closed form: with K = (kh)^2, W = omega^2 h / g,
     A1 = -(alpha + 1/3), A2 = -alpha, the relation above reads W (1 + A2 K) = K (1 + A1 K), whose positive root is
     K = [-(1 - A2 W) + sqrt((1 - A2 W)^2 + 4 A1 W)] / (2 A1)  (nswe: K = W)."""
-    W = np.asarray(omega, dtype=float) ** 2 * np.asarray(h, dtype=float) / g
     h = np.asarray(h, dtype=float)
+    W = np.asarray(omega, dtype=float) ** 2 * h / g
     if equations == "nswe":
         return np.sqrt(W) / h
     a = alpha_of()
