@@ -54,7 +54,8 @@ not converge towards the experiment's 0.63: at H/20 the simulated P1 rises slowl
 the same), i.e. less water piles against the wall early -- the same thin, fast surge tongue that puts the front of
 tests/validation/test_mps_dam_break.py ~16 % ahead of Martin & Moyce (not isolated further).
 References on the same sensor (computed once from the project's shared reference-data set buchner_2002_dambreak_2d;
-tests/data holds only its P1 experiment; time-weighted mean over [3, 6], trapezoidal in t; the 0.63 above is the plain mean of the digitised experimental points, which crowd at the peaks): the
+tests/data holds only its P1 experiment; time-weighted mean over [3, 6], trapezoidal in t; the 0.63 above is the
+plain mean of the digitised experimental points, which crowd at the peaks): the
 experiment 0.563 (the PySPH and JAX-SPH copies of it, at 0.12 m, 0.568 / 0.562); weakly compressible delta-SPH
 (Marrone et al. 2011) 0.544 / 0.541 / 0.549 at H/dx 40 / 80 / 320; incompressible delta-SPH (De Courcy et al. 2024,
 their sensor at 160 mm) 0.376.  Ours (0.33-0.38 at H/20-H/60) sits with the incompressible solver and ~35 % below
