@@ -44,7 +44,11 @@
 #   Water: 148 m3/m left over the weir, 144 came back through the pump; 1.2 m3/m of spray left over the top and
 #   0.25 behind the paddle (the behind_paddle outflow).  Mean level at the wall over four quarters of the window
 #   -49 / +134 / +169 / +65 mm, mid-flume -115 / +44 / +55 / -45 mm; the gauge at the paddle read -114 / +36 /
-#   -555 / -652 mm (not explained here: the other two gauges show no such drop).
+#   -555 / -652 mm.  That drop was the gauge, not the water: it stood at x = 5 m, inside the paddle's 6.5 m of
+#   room, and the absorber's correction (-8.9 ... +6.6 m, clipped at the room in 6 137 steps) carried the paddle
+#   over it in 11 % of the samples of the last two quarters, where it read the dry floor (-5.4 m); over its wet
+#   samples it read +17 / -61 mm (the report now leaves dry samples out and counts them).  It now stands at
+#   x = 10 m, beyond the reach, and a gauge inside a paddle's reach is warned about when the scene loads.
 #   Wall: per-wave force peaks 240 kN/m (wave part 157, 0.79 of Goda 2000's 198.5), largest 540 kN/m at t = 763.8 s
 #   (2.3 of Goda: an impact); moment per wave 0.68 of Goda's, largest 2.5.
 # The water that overtops: over 900 s at q ~ 0.1 m3/s/m ~90 m3/m leave over the weir, far more than the volume make-up
@@ -116,7 +120,7 @@ near_field:
     - {kind: overtopping, name: q_apron_end, x_m: 69.6, crest_z_m: 6.525}
     - {kind: wall_force, name: F_wall, x_m: 54.6, z_min_m: 1.2, z_max_m: 6.9}   # N/m on the seawall face
     - {kind: wall_moment, name: M_wall, x_m: 54.6, z_min_m: 1.2, z_max_m: 6.9}   # N m/m about the wall's heel
-    - {kind: gauge, name: g_paddle, x_m: 5.0, still_water_level_m: 5.4}
+    - {kind: gauge, name: g_paddle, x_m: 10.0, still_water_level_m: 5.4}   # beyond the paddle's 6.5 m of room (header)
     - {kind: gauge, name: g_mid, x_m: 30.6, still_water_level_m: 5.4}
     - {kind: gauge, name: g_wall, x_m: 53.6, still_water_level_m: 5.4}
     - {kind: count, name: n_fluid}

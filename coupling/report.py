@@ -333,18 +333,29 @@ def water_budget(probes: xr.Dataset, scene: dict, gauges: list, t_from: float, t
     paddle has no structure, so nothing replaces the overtopped water unless the scene returns it), and the
     volumes per unit width [m3/m] that left through each outflow, came back through each return pump or inflow,
     or were pushed in by the paddle's volume make-up (its forward drift times the still-water depth over the
-    paddle's bed), from probes.nc's attributes (mps.model.outputs)."""
+    paddle's bed), from probes.nc's attributes (mps.model.outputs).
+
+    A gauge's dry samples (its strip holds no water: a bed that dries, or the paddle standing over it; the
+    surface gauge then reads the domain floor, ``mps/probes.Gauge``) are left out of its mean level and counted
+    in ``dry`` (the share of each part's samples): harbour_fine's gauge then 5 m in front of a paddle with
+    6.5 m of room read dry in 11 % of the last two quarters of its record, which averaged to -555 / -652 mm;
+    its wet samples stood at +17 / -61 mm."""
     a = probes.attrs
     near = scene.get("near_field") or {}
     d0 = float(near.get("particle_spacing_m") or 0.0)
     t = probes["time"].values.astype(float)
     edges = np.linspace(t_from, t_end, parts + 1)
     windows = list(zip(edges[:-1], edges[1:]))
-    levels = {}
+    levels, dry = {}, {}
     for g in gauges:
         v = probes[g].values.astype(float)
-        levels[g] = [float(np.nanmean(v[(t >= lo) & (t <= hi)])) if np.any((t >= lo) & (t <= hi)) else None
-                     for lo, hi in windows]
+        floor = _dry_reading(near, g)
+        wet = np.ones(v.shape, bool) if floor is None else v > floor + 1e-9
+        levels[g], dry[g] = [], []
+        for lo, hi in windows:
+            m = (t >= lo) & (t <= hi)
+            levels[g].append(float(v[m & wet].mean()) if np.any(m & wet) else None)
+            dry[g].append(float(np.mean(~wet[m])) if np.any(m) else 0.0)
     volumes = []
     for k in sorted(a):
         if k.startswith("removed_by_outflow_"):
@@ -362,7 +373,16 @@ def water_budget(probes: xr.Dataset, scene: dict, gauges: list, t_from: float, t
         depth = float(wm["still_water_level_m"]) - float(box[2]) if box and "still_water_level_m" in wm else None
         drift = float(a["volume_make_up_m"])
         volumes.append((f"volume make-up (paddle drift {drift:.3g} m)", drift * depth if depth is not None else None))
-    return dict(windows=windows, levels=levels, volumes=volumes)
+    return dict(windows=windows, levels=levels, dry=dry, volumes=volumes)
+
+
+def _dry_reading(near: dict, name: str) -> float | None:
+    """What the near-field surface gauge ``name`` reads where its strip is dry (the domain floor minus its
+    still-water level, mps/probes.Gauge), or None for a column gauge or a gauge the scene does not list."""
+    for p in near.get("probes") or []:
+        if p.get("kind") == "gauge" and p.get("name") == name and p.get("method", "surface") == "surface":
+            return float((near.get("domain") or {}).get("z_min_m", 0.0)) - float(p.get("still_water_level_m", 0.0))
+    return None
 
 
 def _budget_lines(budget: dict) -> list[str]:
@@ -375,7 +395,13 @@ def _budget_lines(budget: dict) -> list[str]:
                 "(a sinking level lowers q; README \"Return pump\"):", "",
                 f"| gauge | {head} |", "|---|" + "---|" * len(budget["windows"])]
         for g, lv in budget["levels"].items():
-            out.append(f"| {g} | " + " | ".join(_fmt(None if v is None else 1e3 * v, ".1f") for v in lv) + " |")
+            dry = budget.get("dry", {}).get(g, [0.0] * len(lv))
+            out.append(f"| {g} | " + " | ".join(_fmt(None if v is None else 1e3 * v, ".1f")
+                                                 + (f" ({100 * f:.0f} % dry)" if f > 0 else "")
+                                                 for v, f in zip(lv, dry)) + " |")
+        if any(f > 0 for fs in budget.get("dry", {}).values() for f in fs):
+            out += ["", "Dry samples (the gauge's strip held no water: a bed that dries, or the paddle standing over "
+                    "it) are left out of the mean level."]
     if budget["volumes"]:
         out += ["", "Volumes over the run [m³/m]: " + "; ".join(
             f"{what} {_fmt(v, '.3g')}" for what, v in budget["volumes"]) + "."]

@@ -21,6 +21,7 @@ Optional physics is named by the scene and assembled into the step; absent keys 
 from __future__ import annotations
 
 import io
+import warnings
 from pathlib import Path
 from typing import Annotated, Literal
 
@@ -470,6 +471,14 @@ class NearField(_Strict):
                 if v is not None and not lo <= v <= hi:
                     raise ValueError(f"probes[{k}].{attr} = {v} must be inside the domain ({lo} … {hi} m)")
         wm = self.wavemaker
+        if wm is not None:
+            x0, face, _, _ = wm.region.bounds()
+            lo, hi = x0 - wm.max_back_m, face + wm.max_forward_m
+            for k, p in enumerate(self.probes):
+                if p.kind == "gauge" and lo - d0 < p.x_m < hi + d0:
+                    warnings.warn(f"near_field.probes[{k}] ({p.name}): x_m = {p.x_m:g} lies within the paddle's "
+                                  f"reach ({lo:g} … {hi:g} m with the wavemaker's room); it reads dry whenever the "
+                                  f"paddle stands over it (place it beyond x = {hi + d0:g} m)", stacklevel=2)
         if wm is not None and wm.volume_make_up is not None:
             kinds = {p.name: p.kind for p in self.probes}
             if kinds.get(wm.volume_make_up) != "overtopping":

@@ -29,7 +29,7 @@ class Gauge:
         self.d0 = model.d0
         self.dry = model.opt.domain.z_min_m - self.swl
         self.comment = ("top of the water column: highest non-spray fluid particle within d0 of x, plus d0/2; "
-                        f"{self.dry:g} m where the strip is dry")
+                        f"{self.dry:g} m where the strip is dry (also while the paddle stands over x)")
 
     def sample(self, m) -> float:
         P = m.particles

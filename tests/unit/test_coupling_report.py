@@ -416,3 +416,33 @@ def test_report_water_budget(tmp_path):
     md = (tmp_path / "report" / "summary.md").read_text()
     assert "| g1 | -2.5 | -3.5 | -4.5 | -5.5 |" in md
     assert "left through outflow weir 0.2; " in md and "returned by pump back 0.18" in md
+
+
+def test_report_water_budget_leaves_dry_samples_out(tmp_path):
+    """A surface gauge whose strip is dry (the paddle over it) reads the domain floor; the budget's mean level
+    leaves those samples out and gives their share."""
+    from coupling.report import analyse_run, water_budget
+
+    _write_run(tmp_path, np.full(37, 1e-4))
+    f = tmp_path / "probes.nc"
+    with xr.open_dataset(f) as ds:
+        ds = ds.load()
+    t = ds.time.values
+    sc = _scene()
+    sc["near_field"].update(domain=dict(z_min_m=0.0),
+                            probes=[dict(kind="gauge", name="g1", x_m=1.0, still_water_level_m=SWL)])
+    floor = 0.0 - SWL
+    g = np.full(t.size, 2e-3)
+    late = t > 50.0
+    g[late & (np.arange(t.size) % 4 == 0)] = floor  # a quarter of the last part's samples dry
+    ds["g1"].values[:] = g
+    ds.attrs.update(scene=json.dumps(sc))
+    ds.to_netcdf(f, mode="w")
+    A = analyse_run(tmp_path, skip_s=20.0)
+    b = water_budget(A.probes, A.scene, A.gauges, A.t_skip, A.t_end)
+    assert b["levels"]["g1"] == pytest.approx([2e-3] * 4, abs=1e-12)
+    assert b["dry"]["g1"][:3] == [0.0, 0.0, 0.0]
+    assert 0.2 < b["dry"]["g1"][3] < 0.3
+    make_report(tmp_path, skip_s=20.0)
+    md = (tmp_path / "report" / "summary.md").read_text()
+    assert "| g1 | 2.0 | 2.0 | 2.0 | 2.0 (" in md and "% dry) |" in md

@@ -136,6 +136,31 @@ def test_bed_under_a_thick_paddle_is_wall_not_dummy():
     assert under.sum() == 10 and np.all(P.kind[under] == WALL)  # the top two bed rows under 5 paddle columns
 
 
+@pytest.mark.parametrize("x, warned", [(0.06, True), (0.075, False), (-0.2, False)])
+def test_gauge_inside_the_paddles_reach_is_warned(x, warned):
+    """A surface gauge the paddle can stand over (face at rest 0 + 0.05 m of room + d0) reads dry there."""
+    import warnings
+
+    def scene(x):
+        return dict(duration_s=0.1, particle_spacing_m=0.02,
+                    domain=dict(x_min_m=-0.3, x_max_m=1.0, z_min_m=0.0, z_max_m=0.5),
+                    fluid_regions=[dict(box_m=[0.0, 1.0, 0.0, 0.3])],
+                    wavemaker=dict(region=dict(box_m=[-0.1, 0.0, 0.0, 0.5]), still_water_level_m=0.3,
+                                   max_back_m=0.05, max_forward_m=0.05),
+                    probes=[dict(kind="gauge", name="g", x_m=x)])
+
+    with warnings.catch_warnings(record=True) as w:
+        warnings.simplefilter("always")
+        NearField.model_validate(scene(x))
+    msgs = [str(m.message) for m in w]
+    if warned:
+        assert msgs == [f"near_field.probes[0] (g): x_m = {x:g} lies within the paddle's reach (-0.15 … 0.05 m "
+                        "with the wavemaker's room); it reads dry whenever the paddle stands over it (place it "
+                        "beyond x = 0.07 m)"]
+    else:
+        assert msgs == []
+
+
 def test_volume_make_up_follows_the_counted_volume(tmp_path):
     """volume_make_up: the paddle drifts forward by V / h through a first-order lag (mps/wavemaker.py)."""
     m = _model(tmp_path, absorption=False, volume_make_up="q", volume_make_up_time_s=0.01)
