@@ -131,6 +131,7 @@ near_field:
       # per-wave peaks 0.186 kN/m, 0.91 of Goda's (2000) 0.2045 kN/m at H_D = H = 0.128 m, T = 1.6 s; the largest
       # 0.220 kN/m, 1.08; with the make-up 0.220 / 0.255 kN/m, 1.08 / 1.25)
     - {kind: wall_moment, name: M_wall, x_m: 3.9, z_min_m: 0.12, z_max_m: 0.305, about_z_m: 0.13}   # N m/m about the heel
+    - {kind: paddle, name: X_paddle}   # the paddle at the still-water level, corrections included
     - {kind: gauge, name: g_paddle, x_m: 0.3, still_water_level_m: 0.28}
     - {kind: gauge, name: g_1L, x_m: 1.9, still_water_level_m: 0.28}
     - {kind: gauge, name: g_half_L, x_m: 2.95, still_water_level_m: 0.28}

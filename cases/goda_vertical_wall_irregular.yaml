@@ -109,6 +109,7 @@ near_field:
     - {kind: overtopping, name: q_crest, x_m: 3.9, crest_z_m: 0.29}
     - {kind: overtopping, name: q_apron_end, x_m: 4.3, crest_z_m: 0.29}
     - {kind: wall_force, name: F_wall, x_m: 3.9, z_min_m: 0.12, z_max_m: 0.305}   # N/m on the seawall face
+    - {kind: paddle, name: X_paddle}   # the paddle at the still-water level, corrections included
     - {kind: gauge, name: g_paddle, x_m: 0.4, still_water_level_m: 0.28}   # beyond the paddle's 0.35 m of room
     - {kind: gauge, name: g_1L, x_m: 1.9, still_water_level_m: 0.28}
     - {kind: gauge, name: g_half_L, x_m: 2.95, still_water_level_m: 0.28}

@@ -143,6 +143,7 @@ near_field:
     - {kind: wall_force, name: F_wall, x_m: 48.0, z_min_m: 1.2, z_max_m: 6.9}   # N/m on the seawall face (2026-12-22:
       # mean 78.5 kN/m over t = 18 ... 90 s, mean per-wave peak 175, largest 216; flume-nest report's table)
     - {kind: wall_moment, name: M_wall, x_m: 48.0, z_min_m: 1.2, z_max_m: 6.9}   # N m/m about the wall's heel (z = 1.2 m)
+    - {kind: paddle, name: X_paddle}   # the paddle at the still-water level, corrections included
     - {kind: gauge, name: g_paddle, x_m: 7.0, still_water_level_m: 5.4}
     - {kind: gauge, name: g_mid, x_m: 24.0, still_water_level_m: 5.4}
     - {kind: gauge, name: g_wall, x_m: 47.0, still_water_level_m: 5.4}

@@ -120,6 +120,7 @@ near_field:
     - {kind: overtopping, name: q_apron_end, x_m: 69.6, crest_z_m: 6.525}
     - {kind: wall_force, name: F_wall, x_m: 54.6, z_min_m: 1.2, z_max_m: 6.9}   # N/m on the seawall face
     - {kind: wall_moment, name: M_wall, x_m: 54.6, z_min_m: 1.2, z_max_m: 6.9}   # N m/m about the wall's heel
+    - {kind: paddle, name: X_paddle}   # the paddle at the still-water level, corrections included
     - {kind: gauge, name: g_paddle, x_m: 10.0, still_water_level_m: 5.4}   # beyond the paddle's 6.5 m of room (header)
     - {kind: gauge, name: g_mid, x_m: 30.6, still_water_level_m: 5.4}
     - {kind: gauge, name: g_wall, x_m: 53.6, still_water_level_m: 5.4}

@@ -112,6 +112,7 @@ near_field:
     - {kind: overtopping, name: q_crest, x_m: 2.5, crest_z_m: 0.4875}
     - {kind: overtopping, name: q_into_channel, x_m: 2.8, crest_z_m: 0.4875}
     - {kind: overtopping, name: q_beyond_channel, x_m: 3.3, crest_z_m: 0.6375}
+    - {kind: paddle, name: X_paddle}   # the paddle at the still-water level, corrections included
     - {kind: gauge, name: g_paddle, x_m: 0.45, still_water_level_m: 0.45}   # beyond the paddle's 0.4 m of room
     - {kind: gauge, name: g_1L, x_m: 1.2, still_water_level_m: 0.45}
     - {kind: gauge, name: g_berm, x_m: 2.4, still_water_level_m: 0.45}

@@ -376,6 +376,23 @@ def water_budget(probes: xr.Dataset, scene: dict, gauges: list, t_from: float, t
     return dict(windows=windows, levels=levels, dry=dry, volumes=volumes)
 
 
+def _paddle_lines(probes: xr.Dataset) -> list[str]:
+    """The paddle probes' (mps/probes.Paddle) range over the whole run against the room, and the steps in which
+    the run's corrections were clipped at the room (probes.nc's ``paddle_saturated_steps``)."""
+    out = []
+    for v in probes.data_vars:
+        a = probes[v].attrs
+        if a.get("long_name") != "paddle displacement from rest":
+            continue
+        x = probes[v].values.astype(float)
+        out.append(f"Paddle ({v}, row at z = {a.get('z_m', float('nan')):.4g} m): {x.min():+.3g} … {x.max():+.3g} m "
+                   f"in its room of -{a.get('room_back_m', float('nan')):.3g} … +{a.get('room_forward_m', float('nan')):.3g} m")
+    if out and "paddle_saturated_steps" in probes.attrs:
+        out.append(f"corrections clipped at the room in {int(probes.attrs['paddle_saturated_steps'])} of "
+                   f"{int(probes.attrs.get('run_steps', 0)) or 'n/a'} steps")
+    return ["", "; ".join(out) + "."] if out else []
+
+
 def _dry_reading(near: dict, name: str) -> float | None:
     """What the near-field surface gauge ``name`` reads where its strip is dry (the domain floor minus its
     still-water level, mps/probes.Gauge), or None for a column gauge or a gauge the scene does not list."""
@@ -871,6 +888,7 @@ def write_run_report(A: RunAnalysis) -> list[Path]:
                               "\"Known limits\"):")
     lines += _goda_lines(A.forces.values())
     lines += _budget_lines(water_budget(A.probes, scene, A.gauges, t_skip, t_end))
+    lines += _paddle_lines(A.probes)
     lines += _cost_lines(A.cost)
     lines += ["", "Files: " + ", ".join(q.name for q in written if q.suffix == ".png")]
     p = rdir / "summary.md"

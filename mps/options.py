@@ -287,8 +287,18 @@ class WallMomentProbe(WallForceProbe):
         return self.z_min_m if self.about_z_m is None else self.about_z_m
 
 
+class PaddleProbe(_Strict):
+    """The paddle's displacement from rest [m] at the wall layer nearest ``z_m`` (default the wavemaker's
+    still-water level): the stroke file's X plus the run's corrections (active absorption, volume make-up), so
+    the record shows how much of the room (``max_back_m`` / ``max_forward_m``) the run used."""
+
+    kind: Literal["paddle"]
+    name: str
+    z_m: float | None = Field(None, description="height of the layer reported [m] (default still_water_level_m)")
+
+
 Probe = Annotated[GaugeProbe | PressureProbe | FrontProbe | CountProbe | OvertoppingProbe | WallForceProbe
-                  | WallMomentProbe, Field(discriminator="kind")]
+                  | WallMomentProbe | PaddleProbe, Field(discriminator="kind")]
 
 
 class Outflow(_Strict):
@@ -479,6 +489,9 @@ class NearField(_Strict):
                     warnings.warn(f"near_field.probes[{k}] ({p.name}): x_m = {p.x_m:g} lies within the paddle's "
                                   f"reach ({lo:g} … {hi:g} m with the wavemaker's room); it reads dry whenever the "
                                   f"paddle stands over it (place it beyond x = {hi + d0:g} m)", stacklevel=2)
+        if wm is None and any(p.kind == "paddle" for p in self.probes):
+            k = next(k for k, p in enumerate(self.probes) if p.kind == "paddle")
+            raise ValueError(f"probes[{k}]: a paddle probe needs a wavemaker")
         if wm is not None and wm.volume_make_up is not None:
             kinds = {p.name: p.kind for p in self.probes}
             if kinds.get(wm.volume_make_up) != "overtopping":

@@ -11,8 +11,8 @@ from __future__ import annotations
 import numpy as np
 
 from .kernels.kinds import FLUID, WALL
-from .options import (CountProbe, FrontProbe, GaugeProbe, OvertoppingProbe, PressureProbe, WallForceProbe,
-                      WallMomentProbe)
+from .options import (CountProbe, FrontProbe, GaugeProbe, OvertoppingProbe, PaddleProbe, PressureProbe,
+                      WallForceProbe, WallMomentProbe)
 
 SPRAY_FRACTION = 0.4
 
@@ -227,7 +227,32 @@ class Overtopping:
         return self.volume
 
 
-_KINDS = {GaugeProbe: Gauge, PressureProbe: Pressure, FrontProbe: Front, CountProbe: Count,
+class Paddle:
+    """The paddle's displacement from rest at the wall layer nearest z (options.PaddleProbe): the stroke's X
+    plus the corrections, where the paddle stands after the step."""
+
+    units = "m"
+    long_name = "paddle displacement from rest"
+    standard_name = None
+
+    def __init__(self, opt: PaddleProbe, model):
+        wm = model.wavemaker
+        self.name = opt.name
+        z = wm.swl if opt.z_m is None else opt.z_m
+        self.wm = wm
+        zr = wm.row_z0 + model.d0 * np.arange(len(wm.row_layer))
+        self.row = int((np.abs(zr - z) + 1e-6 * model.d0 * (zr > z)).argmin())  # a tie goes to the row below
+        self.attrs = {"z_m": float(wm.row_z0 + model.d0 * self.row), "room_back_m": -wm.room[0],
+                      "room_forward_m": wm.room[1]}
+        self.comment = ("stroke file X plus the run's corrections (absorption, volume make-up) at the paddle row "
+                        f"at z = {self.attrs['z_m']:g} m; positive towards the water")
+
+    def sample(self, m) -> float:
+        X = np.asarray(self.wm._X_placed, np.float64)
+        return float(X) if X.ndim == 0 else float(X[self.wm.row_layer[self.row]])
+
+
+_KINDS = {GaugeProbe: Gauge, PaddleProbe: Paddle, PressureProbe: Pressure, FrontProbe: Front, CountProbe: Count,
           OvertoppingProbe: Overtopping}
 
 

@@ -436,7 +436,9 @@ def test_report_water_budget_leaves_dry_samples_out(tmp_path):
     late = t > 50.0
     g[late & (np.arange(t.size) % 4 == 0)] = floor  # a quarter of the last part's samples dry
     ds["g1"].values[:] = g
-    ds.attrs.update(scene=json.dumps(sc))
+    ds["X_p"] = ("time", 0.2 * np.sin(t), dict(units="m", long_name="paddle displacement from rest", z_m=0.3,
+                                                room_back_m=0.25, room_forward_m=0.25))
+    ds.attrs.update(scene=json.dumps(sc), paddle_saturated_steps=7, run_steps=900)
     ds.to_netcdf(f, mode="w")
     A = analyse_run(tmp_path, skip_s=20.0)
     b = water_budget(A.probes, A.scene, A.gauges, A.t_skip, A.t_end)
@@ -446,3 +448,5 @@ def test_report_water_budget_leaves_dry_samples_out(tmp_path):
     make_report(tmp_path, skip_s=20.0)
     md = (tmp_path / "report" / "summary.md").read_text()
     assert "| g1 | 2.0 | 2.0 | 2.0 | 2.0 (" in md and "% dry) |" in md
+    assert ("Paddle (X_p, row at z = 0.3 m): -0.2 … +0.2 m in its room of -0.25 … +0.25 m; corrections clipped "
+            "at the room in 7 of 900 steps.") in md

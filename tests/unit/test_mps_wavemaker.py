@@ -17,7 +17,7 @@ def test_absorption_velocity_sign_and_size():
     assert absorption_velocity(0.0, 0.01, 0.4, 9.81) > 0
 
 
-def _model(tmp_path, absorption, extra_walls=(), **wavemaker):
+def _model(tmp_path, absorption, extra_walls=(), extra_probes=(), **wavemaker):
     t = np.linspace(0.0, 1.0, 201)
     X = 0.01 * np.sin(2 * np.pi * t)[:, None]
     V = (0.02 * np.pi * np.cos(2 * np.pi * t))[:, None]
@@ -31,7 +31,7 @@ def _model(tmp_path, absorption, extra_walls=(), **wavemaker):
         wavemaker=dict(region=dict(box_m=[-0.06, 0.0, 0.0, 0.3]), still_water_level_m=0.1, max_back_m=0.03,
                        max_forward_m=0.03, stroke_file=str(tmp_path / "s.nc"), absorption=absorption,
                        **wavemaker),
-        probes=[dict(kind="overtopping", name="q", x_m=0.3, crest_z_m=0.2)]))
+        probes=[dict(kind="overtopping", name="q", x_m=0.3, crest_z_m=0.2), *extra_probes]))
     return MPSModel(opt)
 
 
@@ -111,6 +111,31 @@ def test_absorption_leaks_back_to_zero(tmp_path):
     for k in range(500):
         wm.move(1e-3 * (k + 1))  # 0.5 s = 10 tau, target 0: X_c decays like exp(-t/tau)
     assert abs(wm.x_corr) < 0.01 * np.exp(-9.0)
+
+
+def test_paddle_probe_reads_the_displacement_with_its_corrections(tmp_path):
+    """kind: paddle reports where the paddle's row nearest the still-water level stands: X + the absorber's
+    correction, as the particles show it."""
+    m = _model(tmp_path, absorption=True, extra_probes=[dict(kind="paddle", name="X_paddle")])
+    wm, pr = m.wavemaker, next(p for p in m.probes if p.name == "X_paddle")
+    assert pr.attrs["z_m"] == pytest.approx(0.095) and pr.attrs["room_forward_m"] == 0.03
+    x_rest = wm.x_rest.copy()
+    while m.t < 0.03:
+        m.step()
+    assert wm.x_corr != 0.0
+    P = m.particles
+    row = np.abs(wm.z_rest - 0.095) < 1e-9
+    disp = (P.x[wm._indices(P)] - x_rest)[row]
+    np.testing.assert_allclose(disp, pr.sample(m), atol=1e-12)
+    assert pr.sample(m) == pytest.approx(0.01 * np.sin(2 * np.pi * m.t) + wm.x_corr, abs=1e-6)
+
+
+def test_paddle_probe_needs_a_wavemaker():
+    with pytest.raises(ValueError, match=r"probes\[0\]: a paddle probe needs a wavemaker"):
+        NearField.model_validate(dict(duration_s=0.1, particle_spacing_m=0.02,
+                                      domain=dict(x_min_m=0.0, x_max_m=1.0, z_min_m=0.0, z_max_m=0.5),
+                                      fluid_regions=[dict(box_m=[0.0, 1.0, 0.0, 0.3])],
+                                      probes=[dict(kind="paddle", name="X")]))
 
 
 def test_mean_period():
