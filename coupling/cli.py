@@ -2,7 +2,7 @@
 
     flume-nest validate SCENE                       check a scene, print what it holds (and box faces
                                                     off the particle lattice: where they act)
-    flume-nest run SCENE --out DIR [--quiet] [--force]
+    flume-nest run SCENE --out DIR [--quiet] [--force | --resume]
     flume-nest report DIR [...]                     plots and the overtopping table (coupling/report.py)
     flume-nest sweep SCENE --out DIR --vary KEY=V1,V2 [--workers N]   (coupling/sweep.py)
     flume-nest --version
@@ -14,7 +14,8 @@ Exit codes: 0 done, 2 bad input (one line on stderr, no traceback, nothing writt
 in DIR, and only in a DIR that holds a previous flume-nest run (``scene.resolved.yaml``), so a
 mistyped ``--out`` never wipes unrelated files.  The previous run is kept aside until the new
 one has passed every input check (also the late ones of the solvers and the nest pipeline):
-bad input leaves DIR exactly as it was.
+bad input leaves DIR exactly as it was.  ``--resume`` goes on, in DIR, from the checkpoint an interrupted run
+left there (``coupling/checkpoint.py``; same scene, same code, else exit 2 with nothing touched).
 
 Other parts add their own sub-commands: a module listed in :func:`build_parser` (``coupling.report``,
 ``coupling.sweep``) that defines ``register_cli(subparsers)`` is asked to add its own; its
@@ -184,10 +185,53 @@ def _nest_pipeline(scene_path: str):
     return run_nest
 
 
+def _resume(args: argparse.Namespace, out: Path, scene, scene_json: str) -> int:
+    """``run --resume``: go on from the checkpoint in DIR (coupling/checkpoint.py) in place; bad input (no
+    checkpoint, another scene, other code) is refused before anything is written."""
+    from coupling import checkpoint
+
+    progress = not args.quiet
+    try:
+        if not (out / RESOLVED_NAME).is_file():
+            raise SceneError(f"{out}: holds no flume-nest run to resume ({RESOLVED_NAME} missing)")
+        if scene.nest is None:
+            state = checkpoint.load(out, scene_json)
+            label = state["label"]
+            summary = run_model(state["model"], out, scene_json, progress=progress, label=label,
+                                output=scene.output, resume=state["runner"])
+        else:
+            label = "nest"
+            summary = _nest_pipeline(args.scene)(scene, out, scene_json, progress, scene_path=args.scene, resume=True)
+    except SceneError as exc:
+        _err(exc)
+        return 2
+    except KeyboardInterrupt:
+        return 130
+    return _finish(summary, label, out, args.quiet)
+
+
+def _finish(summary, label: str, out: Path, quiet: bool) -> int:
+    summary = summary if isinstance(summary, dict) else {}
+    if summary.get("diverged"):
+        return 3
+    if not quiet:
+        if "steps" in summary:
+            print(f"{label}: {summary['steps']} steps, {summary['sim_s']:.4g} s simulated in "
+                  f"{summary['wall_s']:.1f} s wall; results in {out}")
+        else:
+            print(f"{label}: done; results in {out}")
+    return 0
+
+
 def cmd_run(args: argparse.Namespace) -> int:
     out = Path(args.out)
     try:
         scene, scene_json = load_scene(args.scene)
+        if args.resume and args.force:
+            raise SceneError("--resume and --force: use one (--resume goes on from DIR's checkpoint, --force "
+                             "replaces DIR's results)")
+        if args.resume:
+            return _resume(args, out, scene, scene_json)
         problem = _check_out_dir(out, args.force)
         if problem:
             raise SceneError(problem)
@@ -225,17 +269,7 @@ def cmd_run(args: argparse.Namespace) -> int:
         target.commit()  # a crash keeps what the new run wrote, for the bug report
         raise
     target.commit()
-
-    summary = summary if isinstance(summary, dict) else {}
-    if summary.get("diverged"):
-        return 3
-    if not args.quiet:
-        if "steps" in summary:
-            print(f"{label}: {summary['steps']} steps, {summary['sim_s']:.4g} s simulated in "
-                  f"{summary['wall_s']:.1f} s wall; results in {out}")
-        else:
-            print(f"{label}: done; results in {out}")
-    return 0
+    return _finish(summary, label, out, args.quiet)
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -253,6 +287,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("scene", metavar="SCENE", help="scene YAML file")
     p.add_argument("--out", required=True, metavar="DIR", help="output directory (created)")
     p.add_argument("--quiet", action="store_true", help="no progress bar, no summary line")
+    p.add_argument("--resume", action="store_true",
+                   help="go on from the checkpoint in DIR (written every output.checkpoint_interval_min minutes "
+                        "and at a Ctrl-C) with the same scene and code")
     p.add_argument("--force", action="store_true",
                    help="replace the results of a previous run in a non-empty DIR")
     p.set_defaults(func=cmd_run)

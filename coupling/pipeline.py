@@ -134,7 +134,7 @@ def run_nest(scene: Any, out_dir: str | Path, scene_json: str, progress: bool = 
              scene_path: str = "scene",
              far_factory: Callable[[Any, str], Any] | None = None,
              near_factory: Callable[[Any], Any] | None = None,
-             run: Callable[..., dict] | None = None) -> dict:
+             run: Callable[..., dict] | None = None, resume: bool = False) -> dict:
     """Run a nested scene: far field, coupler, near field.  Returns the summary dict
 
     ``{"steps", "sim_s", "wall_s", "diverged", "outputs", "far_field": {...runner summary},
@@ -144,6 +144,10 @@ def run_nest(scene: Any, out_dir: str | Path, scene_json: str, progress: bool = 
     Bad input -> :class:`SceneError` ``"<scene_path>: <key>: <problem>"``.  ``far_factory``,
     ``near_factory`` and ``run`` (default :func:`coupling.runner.run_model`) can be replaced, e.g. by
     tests with small fake models.
+
+    ``resume``: go on from the checkpoint in ``out_dir`` (coupling/checkpoint.py): the near field's
+    (``out_dir/checkpoint.pkl``; the far field and the stroke are then taken as written) or else the far
+    field's (``out_dir/far_field/checkpoint.pkl``; the coupler and the near field follow as usual).
     """
     if run is None:
         from coupling.runner import run_model as run
@@ -183,13 +187,28 @@ def run_nest(scene: Any, out_dir: str | Path, scene_json: str, progress: bool = 
     except ValueError as exc:
         raise fail(exc) from None
 
-    # ---- 2. far field
     far_dir = out_dir / FAR_DIR
-    try:
-        far_model = far_factory(far, scene_json)
-    except ValueError as exc:
-        raise fail(f"far_field: {exc}") from None
-    far_summary = run(far_model, far_dir, scene_json, progress=progress, label="far field", output=output)
+    far_resume = None
+    if resume:
+        from coupling import checkpoint
+
+        if (out_dir / checkpoint.CHECKPOINT_NAME).is_file():
+            return _resume_near_field(out_dir, scene_json, progress, run, output, notes)
+        if not (far_dir / checkpoint.CHECKPOINT_NAME).is_file():
+            raise SceneError(f"{out_dir}: no checkpoint to resume from (neither {checkpoint.CHECKPOINT_NAME} nor "
+                             f"{FAR_DIR}/{checkpoint.CHECKPOINT_NAME})")
+        far_resume = checkpoint.load(far_dir, scene_json)
+
+    # ---- 2. far field
+    if far_resume is not None:
+        far_summary = run(far_resume["model"], far_dir, scene_json, progress=progress, label="far field",
+                          output=output, resume=far_resume["runner"])
+    else:
+        try:
+            far_model = far_factory(far, scene_json)
+        except ValueError as exc:
+            raise fail(f"far_field: {exc}") from None
+        far_summary = run(far_model, far_dir, scene_json, progress=progress, label="far field", output=output)
     summary: dict = {"far_field": far_summary, "notes": notes, "diverged": far_summary.get("diverged")}
     if far_summary.get("diverged"):
         summary.update(steps=far_summary.get("steps", 0), sim_s=far_summary.get("sim_s", 0.0),
@@ -217,11 +236,7 @@ def run_nest(scene: Any, out_dir: str | Path, scene_json: str, progress: bool = 
 
     stroke_file = write_netcdf(stroke, out_dir / STROKE_NAME, scene_json,
                                title=f"flume-nest stroke history ({nest.wavemaker}) from section '{nest.section}'")
-    coupler = {
-        "wall_s": _time.perf_counter() - c0, "stroke": str(stroke_file), "kind": nest.wavemaker,
-        "layers": int(stroke.sizes["layer"]), "dt_s": float(stroke.attrs["dt_s"]),
-        "X_min_m": float(stroke.X.min()), "X_max_m": float(stroke.X.max()),
-    }
+    coupler = _coupler_summary(stroke, stroke_file, nest.wavemaker, _time.perf_counter() - c0)
 
     # ---- 4. near field
     wm = nf.wavemaker.model_copy(update={"stroke_file": Path(stroke_file), "absorption": bool(nest.absorption)})
@@ -231,6 +246,31 @@ def run_nest(scene: Any, out_dir: str | Path, scene_json: str, progress: bool = 
     except ValueError as exc:
         raise fail(f"near_field: {exc}") from None
     near_summary = run(near_model, out_dir, scene_json, progress=progress, label="near field", output=output)
+    return _nest_summary(summary, far_summary, coupler, near_summary, stroke_file)
+
+
+def _coupler_summary(stroke: xr.Dataset, stroke_file: Path, kind: str, wall_s: float) -> dict:
+    return {"wall_s": wall_s, "stroke": str(stroke_file), "kind": kind, "layers": int(stroke.sizes["layer"]),
+            "dt_s": float(stroke.attrs["dt_s"]), "X_min_m": float(stroke.X.min()), "X_max_m": float(stroke.X.max())}
+
+
+def _resume_near_field(out_dir: Path, scene_json: str, progress: bool, run, output, notes) -> dict:
+    """The nest from the near field's checkpoint: the far field and the stroke stand as written."""
+    from coupling import checkpoint
+
+    state = checkpoint.load(out_dir, scene_json)
+    stroke_file = out_dir / STROKE_NAME
+    with xr.open_dataset(stroke_file) as stroke:
+        coupler = _coupler_summary(stroke, stroke_file, str(stroke.attrs.get("kind", "")), 0.0)
+    far_summary = {"steps": 0, "sim_s": 0.0, "wall_s": 0.0, "diverged": None,
+                   "outputs": [str(p) for p in sorted((out_dir / FAR_DIR).glob("*.nc"))]}
+    near_summary = run(state["model"], out_dir, scene_json, progress=progress, label="near field", output=output,
+                       resume=state["runner"])
+    return _nest_summary({"far_field": far_summary, "notes": notes}, far_summary, coupler, near_summary,
+                         stroke_file)
+
+
+def _nest_summary(summary: dict, far_summary: dict, coupler: dict, near_summary: dict, stroke_file) -> dict:
     summary.update(
         near_field=near_summary, coupler=coupler,
         steps=near_summary.get("steps", 0), sim_s=near_summary.get("sim_s", 0.0),

@@ -29,7 +29,10 @@ from tqdm import tqdm
 from coupling.errors import OutputError
 from coupling.output import write_netcdf, write_pvd, write_vtu
 
-__all__ = ["run_model", "is_diverged", "Snapshotter"]
+__all__ = ["run_model", "is_diverged", "Snapshotter", "DEFAULT_CHECKPOINT_MIN"]
+
+#: wall-clock minutes between checkpoints when the scene's output block does not say (coupling/checkpoint.py)
+DEFAULT_CHECKPOINT_MIN = 10.0
 
 
 def is_diverged(exc: BaseException) -> bool:
@@ -146,23 +149,49 @@ class _StopRequest:
         return False
 
 
+def _save_checkpoint(out_dir: Path, scene_json: str, label: str, model: Any, state: dict) -> bool:
+    """coupling.checkpoint.save, or one line on stderr and False when the model cannot be pickled or the disk
+    refuses (the run itself goes on; an earlier checkpoint stays)."""
+    from coupling import checkpoint as _ckpt
+
+    try:
+        _ckpt.save(out_dir, scene_json, label, model, state)
+        return True
+    except Exception as exc:  # pickling error (a model holding a local function) or OSError
+        tmp = Path(out_dir) / (_ckpt.CHECKPOINT_NAME + ".tmp")
+        if tmp.exists():
+            tmp.unlink()
+        print(f"{label or 'run'}: checkpoint not written ({type(exc).__name__}: {' '.join(str(exc).split())})",
+              file=sys.stderr)
+        return False
+
+
 def run_model(model: Any, out_dir: str | Path, scene_json: str, progress: bool = True, label: str = "",
-              *, output: Any = None) -> dict:
+              *, output: Any = None, resume: dict | None = None) -> dict:
     """Run ``model`` to ``model.t_end`` and write its results into ``out_dir``.
 
     ``output`` is the scene's ``output`` block (``coupling.scene.Output``) or None for the
     defaults: its ``snapshot_interval_s``, when set, overrides ``model.snapshot_interval``;
-    ``vtk`` and ``netcdf_snapshots`` select the snapshot files.
+    ``vtk`` and ``netcdf_snapshots`` select the snapshot files; ``checkpoint_interval_min`` sets how
+    often (wall time) the run saves a checkpoint (``coupling/checkpoint.py``: also at a Ctrl-C; deleted
+    at the end).  ``resume`` is the runner part of a loaded checkpoint (``checkpoint.load(...)["runner"]``,
+    with ``model`` the checkpoint's model): the run goes on from there, numbering its snapshots on.
 
     Returns ``{"steps", "wall_s", "sim_s", "diverged", "snapshots", "outputs"}``: steps taken
     here, wall-clock seconds, simulated seconds advanced, the divergence message (None when the
-    run reached ``t_end``), the number of snapshots and the output files written.
+    run reached ``t_end``), the number of snapshots and the output files written.  (The cost
+    attributes of the files, ``cost_attrs``, count the whole run, before a resume too.)
     """
+    from coupling import checkpoint as _ckpt
+
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     interval = getattr(output, "snapshot_interval_s", None) if output is not None else None
     if interval is None:
         interval = getattr(model, "snapshot_interval", None)
+    ckpt_min = getattr(output, "checkpoint_interval_min", DEFAULT_CHECKPOINT_MIN) if output is not None \
+        else DEFAULT_CHECKPOINT_MIN
+    ckpt_every = math.inf if not ckpt_min else 60.0 * float(ckpt_min)
     snaps = Snapshotter(out_dir, scene_json, label,
                         netcdf=getattr(output, "netcdf_snapshots", True),
                         vtk=getattr(output, "vtk", True))
@@ -172,9 +201,24 @@ def run_model(model: Any, out_dir: str | Path, scene_json: str, progress: bool =
     steps0 = int(model.step_count)
     diverged: str | None = None
     next_snap = math.inf
-    if interval:
-        snaps.write(model)
-        next_snap = t0 + interval
+    if resume is not None:  # what the run had done before its checkpoint
+        snaps.count, snaps.last_time = resume["snapshot_count"], resume["snapshot_last_time"]
+        snaps.pvd_entries = list(resume["pvd_entries"])
+        next_snap = resume["next_snapshot"]
+        t_first, steps_first, wall_before = resume["t_first"], resume["steps_first"], resume["wall_s"]
+    else:
+        t_first, steps_first, wall_before = t0, steps0, 0.0
+        if interval:
+            snaps.write(model)
+            next_snap = t0 + interval
+
+    def runner_state(wall_now: float) -> dict:
+        return {"snapshot_count": snaps.count, "snapshot_last_time": snaps.last_time,
+                "pvd_entries": list(snaps.pvd_entries), "next_snapshot": next_snap, "t_first": t_first,
+                "steps_first": steps_first, "wall_s": wall_before + wall_now}
+
+    def whole_run_cost(wall_now: float) -> dict:
+        return cost_attrs(model, model.step_count - steps_first, wall_before + wall_now, float(model.t) - t_first)
 
     bar = tqdm(total=max(t_end - t0, 0.0), unit="s", desc=label or "run", disable=not progress,
                dynamic_ncols=True, leave=True,
@@ -182,17 +226,22 @@ def run_model(model: Any, out_dir: str | Path, scene_json: str, progress: bool =
                           "[{elapsed}<{remaining}{postfix}]")
     wall0 = _time.perf_counter()
     last_post, last_steps = wall0, steps0
+    last_ckpt = wall0
     interrupted = False
+    between_steps = True  # False while a step is under way (a checkpoint then would hold half a step)
     stop = _StopRequest()
     try:
         with stop:
             while model.t < t_end - eps:
                 t_before = float(model.t)
                 try:
+                    between_steps = False
                     dt = model.step()
+                    between_steps = True
                 except RuntimeError as exc:
                     if not is_diverged(exc):
                         raise
+                    between_steps = True  # the model is back at its last good state
                     diverged = " ".join(str(exc).split()) or type(exc).__name__
                     break
                 try:
@@ -216,6 +265,11 @@ def run_model(model: Any, out_dir: str | Path, scene_json: str, progress: bool =
                 if stop.requested:
                     interrupted = True
                     break
+                now = _time.perf_counter()
+                if now - last_ckpt >= ckpt_every and model.t < t_end - eps:
+                    if not _save_checkpoint(out_dir, scene_json, label, model, runner_state(now - wall0)):
+                        ckpt_every = math.inf  # said once; the run goes on without
+                    last_ckpt = _time.perf_counter()
     except KeyboardInterrupt:
         interrupted = True
     except SystemError:
@@ -230,9 +284,14 @@ def run_model(model: Any, out_dir: str | Path, scene_json: str, progress: bool =
                                 f"{model.status()}", refresh=True)
         bar.close()
     if interrupted:
-        _write_outputs(model, out_dir, scene_json, label,
-                       cost_attrs(model, model.step_count - steps0, wall, float(model.t) - t0))
-        print(f"{label or 'run'}: interrupted at t={model.t:.6g} s; outputs so far written to {out_dir}",
+        _write_outputs(model, out_dir, scene_json, label, whole_run_cost(wall))
+        how = "outputs so far written to"
+        if between_steps and _save_checkpoint(out_dir, scene_json, label, model, runner_state(wall)):
+            how = "checkpoint and outputs so far written to"
+        else:
+            between_steps = False
+        print(f"{label or 'run'}: interrupted at t={model.t:.6g} s; {how} {out_dir}"
+              + (" (go on with: flume-nest run SCENE --out DIR --resume)" if between_steps else ""),
               file=sys.stderr)
         raise KeyboardInterrupt
 
@@ -242,8 +301,9 @@ def run_model(model: Any, out_dir: str | Path, scene_json: str, progress: bool =
             snaps.write(model, note=note)
         except OutputError as exc:  # a model that did not keep its last good state
             print(f"{label or 'run'}: final snapshot not written: {exc}", file=sys.stderr)
-    written = _write_outputs(model, out_dir, scene_json, label,
-                             cost_attrs(model, model.step_count - steps0, wall, float(model.t) - t0))
+    written = _write_outputs(model, out_dir, scene_json, label, whole_run_cost(wall))
+    if not diverged:
+        _ckpt.remove(out_dir)
     if diverged:
         print(f"{label or 'run'}: diverged at t={model.t:.6g} s after {model.step_count} steps: {diverged} "
               f"(outputs up to the last good state are in {out_dir})", file=sys.stderr)

@@ -64,6 +64,10 @@ class Output(BaseModel):
     vtk: bool = Field(True, description="write VTK (.vtu + .pvd) particle snapshots for ParaView")
     netcdf_snapshots: bool = Field(
         True, description="write one netCDF file per particle snapshot (snapshots/particles_NNNNNN.nc)")
+    checkpoint_interval_min: float | None = Field(
+        10.0, gt=0.0,
+        description="wall-clock minutes between checkpoints (DIR/checkpoint.pkl, for `flume-nest run --resume`; "
+                    "also written at a Ctrl-C, deleted when the run ends); null = only at a Ctrl-C")
 
 
 class _SceneBase(BaseModel):

@@ -31,6 +31,7 @@ limit of the symplectic gravity-pressure update, whatever dt_max a scene sets (m
 
 from __future__ import annotations
 
+import functools
 import time as _time
 
 import numpy as np
@@ -160,6 +161,19 @@ class SurfacePressure:
         self.gpz = np.concatenate([self.gpz, np.zeros(k)])
 
 
+class _CorrectedGradient:
+    """kernels/gradient_corrected.gradient_corrected with the scene's stabiliser s and eigenvalue floor bound;
+    takes p_hat = None and finds min p_j in its own pair loop."""
+
+    own_p_hat = True
+
+    def __init__(self, stabiliser: float, eigen_floor: float):
+        self.stabiliser, self.eigen_floor = stabiliser, eigen_floor
+
+    def __call__(self, x, z, p, p_hat, *args):
+        return gradient_corrected(x, z, p, p_hat, *args, self.stabiliser, self.eigen_floor)
+
+
 _GRADIENTS = {"standard": kg.gradient_standard, "antisymmetric": kg.gradient_antisymmetric,
               "corrected": gradient_corrected}
 
@@ -223,13 +237,8 @@ class MPSModel:
         self.source = StandardSource(ps.relaxation) if ps.source == "standard" else MixedSource(ps.mixed_gamma)
         self.gradient = _GRADIENTS[ps.gradient]
         if ps.gradient == "corrected":
-            stab, floor = ps.corrected_stabiliser, ps.corrected_eigen_floor
-
-            def corrected(x, z, p, p_hat, *args):
-                return gradient_corrected(x, z, p, p_hat, *args, stab, floor)
-
-            corrected.own_p_hat = True  # takes p_hat = None and finds min p_j in its own pair loop
-            self.gradient = corrected
+            # a module-level callable, so that the model pickles (checkpoints, coupling/checkpoint.py)
+            self.gradient = _CorrectedGradient(ps.corrected_stabiliser, ps.corrected_eigen_floor)
         self.sound_speed = ps.weak_compressibility.sound_speed_m_s if ps.weak_compressibility else None
         self.clamp_negative = ps.clamp_negative
         self.surface_pressure = SurfacePressure(P.n) if ps.surface_pressure == "half_spacing" else None
@@ -266,7 +275,7 @@ class MPSModel:
         if self.theta < 1.0:
             if self.wavemaker is not None:
                 self.walls_to_place.append(self.wavemaker.place)
-            self.walls_to_place += [lambda w=w: w.place(self.particles) for w in self.inflows]
+            self.walls_to_place += [functools.partial(self._place_inflow, w) for w in self.inflows]
         # the paddle guard (kernels/paddle_guard.py) comes with the wall guard when there is a wavemaker
         self.paddle_guard = self.wavemaker is not None and self.wall_guard is not None
         self.paddle_guard_hits = 0  # fluid particles it put back in front of the paddle
@@ -312,6 +321,9 @@ class MPSModel:
         self._probe_v: list[list[float]] = []
         self._next_probe = 0.0
         self._sample()
+
+    def _place_inflow(self, w) -> None:
+        w.place(self.particles)
 
     @classmethod
     def from_options(cls, opt: NearField) -> "MPSModel":

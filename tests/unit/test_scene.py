@@ -44,7 +44,8 @@ def test_valid_scene_resolves_defaults(tmp_path, fake_scene_class):
     assert scene.near_field.tank.width_m == pytest.approx(0.584)
     assert scene.far_field is None and scene.nest is None
     data = json.loads(resolved)
-    assert data["output"] == {"snapshot_interval_s": None, "vtk": True, "netcdf_snapshots": True}
+    assert data["output"] == {"snapshot_interval_s": None, "vtk": True, "netcdf_snapshots": True,
+                              "checkpoint_interval_min": 10.0}
     assert data["near_field"]["probes"][2]["z_m"] == pytest.approx(0.01)
     assert data["description"] == ""
 

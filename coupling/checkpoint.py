@@ -1,0 +1,121 @@
+"""Checkpoints: a run's whole state on disk, so that an interrupted run can go on (``flume-nest run SCENE --out
+DIR --resume``).
+
+What is saved (``DIR/checkpoint.pkl``; in a nest the far field's own run keeps its in ``DIR/far_field/``): the
+model object as it stands between two steps (particles, probe records, the wavemaker's corrections, the return
+pump's debt, the PPE solver's hierarchy: everything the next step reads), pickled, with the runner's bookkeeping
+(snapshot numbering, next snapshot time, wall time and steps so far).  A resumed run therefore takes the same
+steps as one that never stopped: ``tests/unit/test_checkpoint.py`` checks probes.nc bit for bit.
+
+When (``coupling.runner.run_model``):
+
+* every ``output.checkpoint_interval_min`` minutes of wall time (default 10; null: never on a timer), at the
+  end of a step;
+* at a Ctrl-C, once the step under way has finished (a second Ctrl-C, which stops at once, inside the step,
+  writes none: the state would be half a step);
+* not at a divergence (the model's last good state would diverge again the same way), and the checkpoint is
+  deleted when the run reaches its end.
+
+A checkpoint is refused on resume (one line, exit 2, nothing touched) if the scene differs from the one that
+wrote it (compared as resolved JSON), or if the solver code differs (a hash of the ``.py`` files of
+``mps/``, ``boussinesq/`` and ``coupling/``): a pickle of other code's objects would not resume the same run.
+It is a pickle: load only checkpoints you wrote.  Files are written to a temporary name and renamed, so a crash
+while writing leaves the previous checkpoint whole.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import os
+import pickle
+from pathlib import Path
+from typing import Any
+
+from coupling.errors import SceneError
+
+__all__ = ["CHECKPOINT_NAME", "FORMAT", "source_hash", "save", "load", "remove", "first_difference"]
+
+CHECKPOINT_NAME = "checkpoint.pkl"
+FORMAT = 1
+_PACKAGES = ("mps", "boussinesq", "coupling")
+
+
+def source_hash() -> str:
+    """SHA-256 over the relative paths and contents of every .py file of the solver packages."""
+    root = Path(__file__).resolve().parents[1]
+    h = hashlib.sha256()
+    for pkg in _PACKAGES:
+        for f in sorted((root / pkg).rglob("*.py")):
+            h.update(str(f.relative_to(root)).encode())
+            h.update(b"\0")
+            h.update(f.read_bytes())
+            h.update(b"\0")
+    return h.hexdigest()
+
+
+def save(out_dir: str | Path, scene_json: str, label: str, model: Any, runner: dict) -> Path:
+    """Pickle ``model`` and the runner's bookkeeping ``runner`` into ``out_dir/checkpoint.pkl`` (atomically)."""
+    path = Path(out_dir) / CHECKPOINT_NAME
+    tmp = path.with_name(path.name + ".tmp")
+    state = {"format": FORMAT, "source_hash": source_hash(), "scene_json": scene_json, "label": label,
+             "t": float(model.t), "step": int(model.step_count), "model": model, "runner": dict(runner)}
+    with open(tmp, "wb") as f:
+        pickle.dump(state, f, protocol=pickle.HIGHEST_PROTOCOL)
+        f.flush()
+        os.fsync(f.fileno())
+    os.replace(tmp, path)
+    return path
+
+
+def first_difference(a: Any, b: Any, where: str = "") -> str | None:
+    """The dotted key of the first difference between two JSON values (None when equal)."""
+    if isinstance(a, dict) and isinstance(b, dict):
+        for k in list(a) + [k for k in b if k not in a]:
+            if k not in a or k not in b:
+                return f"{where}{k}"
+            d = first_difference(a[k], b[k], f"{where}{k}.")
+            if d is not None:
+                return d
+        return None
+    if isinstance(a, list) and isinstance(b, list):
+        if len(a) != len(b):
+            return where.rstrip(".") or "(top level)"
+        for i, (x, y) in enumerate(zip(a, b)):
+            d = first_difference(x, y, f"{where.rstrip('.')}[{i}].")
+            if d is not None:
+                return d
+        return None
+    return None if a == b else (where.rstrip(".") or "(top level)")
+
+
+def load(out_dir: str | Path, scene_json: str) -> dict:
+    """The checkpoint in ``out_dir`` as saved by :func:`save`; :class:`SceneError` (one line) if there is none,
+    it is unreadable, or it was written for another scene or by other code."""
+    path = Path(out_dir) / CHECKPOINT_NAME
+    if not path.is_file():
+        raise SceneError(f"{path}: no checkpoint to resume from")
+    try:
+        with open(path, "rb") as f:
+            state = pickle.load(f)
+    except Exception as exc:  # a truncated or foreign file
+        raise SceneError(f"{path}: unreadable checkpoint ({type(exc).__name__}: {' '.join(str(exc).split())})") from None
+    if not isinstance(state, dict) or state.get("format") != FORMAT:
+        raise SceneError(f"{path}: not a flume-nest checkpoint of format {FORMAT}")
+    if state["scene_json"] != scene_json:
+        key = first_difference(json.loads(state["scene_json"]), json.loads(scene_json))
+        raise SceneError(f"{path}: written for another scene (first difference at '{key}'); resume with the "
+                         f"scene that wrote it or start again with --force")
+    if state["source_hash"] != source_hash():
+        raise SceneError(f"{path}: written by other solver code (source hash {state['source_hash'][:12]}, "
+                         f"this install {source_hash()[:12]}); resume with the code that wrote it or start again "
+                         f"with --force")
+    return state
+
+
+def remove(out_dir: str | Path) -> None:
+    """Delete ``out_dir``'s checkpoint (the run reached its end)."""
+    for name in (CHECKPOINT_NAME, CHECKPOINT_NAME + ".tmp"):
+        p = Path(out_dir) / name
+        if p.exists():
+            p.unlink()
