@@ -18,7 +18,10 @@ works on it; ``flume-nest report DIR`` reports every member and pools them, coup
 and ``sweep.csv`` (member, the varied values, status ``ok | diverged | bad input | failed | pending``, exit code,
 wall seconds, the last stderr line), rewritten as each member ends, so an interrupted sweep keeps its record.
 DIR must be new or empty (a sweep never replaces results).  Exit code 0 when every member ended ``ok``, 3
-otherwise, 2 on bad input, 130 when interrupted.
+otherwise, 2 on bad input, 130 when interrupted.  ``--resume`` (same SCENE and ``--vary``, checked against
+``scenes/``) goes on with an interrupted sweep in DIR: members that ended ``ok`` or ``diverged`` stay as they are,
+a member that left a checkpoint (coupling/checkpoint.py: every ``output.checkpoint_interval_min`` minutes) goes on
+from it, and any other runs again (``--force`` over what it left).
 
 ``--workers N`` (default: the core count, at most the member count) runs N members at once in a
 ``distributed.LocalCluster`` of N single-threaded worker processes, each member with ``NUMBA_NUM_THREADS`` = cores /
@@ -116,15 +119,16 @@ def members(scene_path: str, vary: list[str]) -> tuple[list[str], list[dict[str,
     return keys, combos, texts
 
 
-def run_member(scene_file: str, out_dir: str) -> tuple[int, float, str]:
-    """``flume-nest run SCENE --out DIR --quiet`` in this process: (exit code, wall s, last stderr line)."""
+def run_member(scene_file: str, out_dir: str, how: str = "") -> tuple[int, float, str]:
+    """``flume-nest run SCENE --out DIR --quiet [--resume | --force]`` in this process (``how``: "", "resume" or
+    "force"): (exit code, wall s, last stderr line)."""
     from coupling.cli import main
 
     err = io.StringIO()
     t0 = time.perf_counter()
     try:
         with contextlib.redirect_stderr(err):
-            code = int(main(["run", scene_file, "--out", out_dir, "--quiet"]))
+            code = int(main(["run", scene_file, "--out", out_dir, "--quiet"] + ([f"--{how}"] if how else [])))
     except Exception as exc:  # noqa: BLE001 - a crashed member is recorded, the sweep goes on
         return -1, time.perf_counter() - t0, f"{type(exc).__name__}: {' '.join(str(exc).split())}"
     lines = [ln for ln in err.getvalue().splitlines() if ln.strip()]
@@ -141,19 +145,54 @@ def _write_table(path: Path, keys: list[str], combos: list[dict], rows: list[dic
     write_text(path, buf.getvalue())
 
 
+def _previous_rows(out: Path, texts: list[str]) -> list[dict]:
+    """``--resume``: the rows of DIR's sweep.csv, after checking that DIR's member scenes are the ones this
+    command makes (SceneError otherwise)."""
+    table = out / "sweep.csv"
+    if not table.is_file():
+        raise SceneError(f"{out}: holds no sweep to resume (sweep.csv missing)")
+    for k, text in enumerate(texts):
+        f = out / "scenes" / f"m{k:03d}.yaml"
+        if not f.is_file() or f.read_text(encoding="utf-8") != text:
+            raise SceneError(f"{f}: not the member this sweep makes (another scene or other --vary values); "
+                             f"resume with the command that started the sweep")
+    with open(table, newline="", encoding="utf-8") as fh:
+        rows = list(csv.DictReader(fh))
+    if len(rows) != len(texts):
+        raise SceneError(f"{table}: {len(rows)} members, this sweep has {len(texts)}")
+    return [{"status": r["status"], "code": int(r["exit_code"]) if r["exit_code"].lstrip("-").isdigit() else "",
+             "wall": float(r["wall_s"]) if r["wall_s"] else None, "message": r["message"]} for r in rows]
+
+
+def _how_to_run(member_dir: Path, row: dict) -> str | None:
+    """``--resume``: how to run a member again: None (it ended ok or diverged: done), "resume" (it left a
+    checkpoint), "force" (it left a partial run without one) or "" (it never started)."""
+    from coupling import checkpoint
+
+    if row["status"] in ("ok", "diverged"):
+        return None
+    if any(member_dir.rglob(checkpoint.CHECKPOINT_NAME)):
+        return "resume"
+    return "force" if member_dir.is_dir() and any(member_dir.iterdir()) else ""
+
+
 def run_sweep(scene_path: str, out: str | Path, vary: list[str], workers: int | None = None,
-              quiet: bool = False, processes: bool = True) -> int:
+              quiet: bool = False, processes: bool = True, resume: bool = False) -> int:
     """The sweep (module docstring); returns the exit code.  ``processes=False`` runs a dask cluster of threads in
-    this process (tests)."""
+    this process (tests).  ``resume``: go on with a sweep in ``out`` that was interrupted: members that ended ok
+    or diverged stay as they are, the others go on from their checkpoint (``flume-nest run --resume``) or run
+    again."""
     out = Path(out)
     try:
         if not vary:
             raise SceneError("sweep: give at least one --vary KEY=V1,V2,...")
-        if out.exists() and (not out.is_dir() or any(out.iterdir())):
-            raise SceneError(f"{out}: exists and is not an empty directory (a sweep never replaces results)")
+        if not resume and out.exists() and (not out.is_dir() or any(out.iterdir())):
+            raise SceneError(f"{out}: exists and is not an empty directory (a sweep never replaces results; "
+                             f"--resume goes on with an interrupted one)")
         keys, combos, texts = members(scene_path, vary)
         if workers is not None and workers < 0:
             raise SceneError(f"--workers {workers}: must be 0 (in this process) or more")
+        rows = _previous_rows(out, texts) if resume else None
     except SceneError as exc:
         print(" ".join(str(exc).split()), file=sys.stderr)
         return 2
@@ -162,10 +201,14 @@ def run_sweep(scene_path: str, out: str | Path, vary: list[str], workers: int | 
     files, dirs = [], []
     for k, text in enumerate(texts):
         f = out / "scenes" / f"m{k:03d}.yaml"
-        write_text(f, text)
+        if not resume:
+            write_text(f, text)
         files.append(str(f))
         dirs.append(str(out / f"m{k:03d}"))
-    rows = [{"status": "pending", "code": "", "wall": None, "message": ""} for _ in combos]
+    if rows is None:
+        rows = [{"status": "pending", "code": "", "wall": None, "message": ""} for _ in combos]
+    hows = [_how_to_run(Path(d), r) if resume else "" for d, r in zip(dirs, rows)]
+    todo = [k for k, h in enumerate(hows) if h is not None]
     table = out / "sweep.csv"
     _write_table(table, keys, combos, rows)
 
@@ -178,13 +221,13 @@ def run_sweep(scene_path: str, out: str | Path, vary: list[str], workers: int | 
             print(f"m{k:03d} {vals}: {rows[k]['status']} ({wall:.1f} s){' - ' + msg if code else ''}", flush=True)
 
     cores = os.cpu_count() or 1
-    n = min(len(combos), cores) if workers is None else min(workers, len(combos))
+    n = min(len(todo), cores) if workers is None else min(workers, len(todo))
     try:
         if n == 0:
-            for k in range(len(combos)):
-                done(k, run_member(files[k], dirs[k]))
+            for k in todo:
+                done(k, run_member(files[k], dirs[k], hows[k]))
         else:
-            _run_dask(files, dirs, n, max(1, cores // n), processes, done)
+            _run_dask([(k, files[k], dirs[k], hows[k]) for k in todo], n, max(1, cores // n), processes, done)
     except KeyboardInterrupt:
         return 130
     return 0 if all(r["status"] == "ok" for r in rows) else 3
@@ -202,7 +245,7 @@ def _env_default(name: str, value: str):
             os.environ.pop(name, None)
 
 
-def _run_dask(files, dirs, n, threads, processes, done) -> None:
+def _run_dask(jobs, n, threads, processes, done) -> None:
     import logging
 
     from distributed import Client, LocalCluster, as_completed
@@ -211,7 +254,7 @@ def _run_dask(files, dirs, n, threads, processes, done) -> None:
     with _env_default("NUMBA_NUM_THREADS", str(threads)), \
             LocalCluster(n_workers=n, threads_per_worker=1, processes=processes, dashboard_address=None,
                          silence_logs=logging.ERROR) as cluster, Client(cluster) as client:
-        futures = {client.submit(run_member, f, d, pure=False): k for k, (f, d) in enumerate(zip(files, dirs))}
+        futures = {client.submit(run_member, f, d, how, pure=False): k for k, f, d, how in jobs}
         try:
             for fut in as_completed(futures):
                 k = futures[fut]
@@ -226,7 +269,7 @@ def _run_dask(files, dirs, n, threads, processes, done) -> None:
 
 
 def _cmd_sweep(args) -> int:
-    return run_sweep(args.scene, args.out, args.vary, workers=args.workers, quiet=args.quiet)
+    return run_sweep(args.scene, args.out, args.vary, workers=args.workers, quiet=args.quiet, resume=args.resume)
 
 
 def register_cli(subparsers: Any) -> None:
@@ -239,4 +282,7 @@ def register_cli(subparsers: Any) -> None:
     p.add_argument("--workers", type=int, default=None,
                    help="members at once (default: the core count; 0: one after the other in this process)")
     p.add_argument("--quiet", action="store_true", help="no line per finished member")
+    p.add_argument("--resume", action="store_true",
+                   help="go on with an interrupted sweep in DIR (the same SCENE and --vary): finished members stay, "
+                        "the others go on from their checkpoints or run again")
     p.set_defaults(func=_cmd_sweep)

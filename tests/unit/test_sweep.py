@@ -126,3 +126,48 @@ def test_dask_worker_processes_run_real_members(tmp_path):
     assert [r["status"] for r in rows] == ["ok", "ok"]
     for k in range(2):
         assert (out / f"m{k:03d}" / "probes.nc").is_file()
+
+
+def test_resume_goes_on_with_an_interrupted_sweep(scene_file, tmp_path, fake_solvers, capsys):
+    """--resume: the members that ended ok stay as they are, a member stopped without a checkpoint runs again over
+    what it left, one that never started runs; another --vary is refused in one line."""
+    import os
+
+    from coupling.sweep import _how_to_run
+
+    out = tmp_path / "out"
+    vary = ["near_field.dt_s=0.01,0.005,0.0025"]
+    assert run_sweep(str(scene_file), out, vary, workers=0, quiet=True) == 0
+    rows = _table(out)
+    # as an interrupted sweep leaves it: m001 stopped part-way (no probes.nc yet), m002 never started
+    (out / "m001" / "probes.nc").unlink()
+    for p in sorted((out / "m002").rglob("*"), reverse=True):
+        p.rmdir() if p.is_dir() else p.unlink()
+    (out / "m002").rmdir()
+    rows[1].update(status="interrupted", exit_code="130")
+    rows[2].update(status="pending", exit_code="", wall_s="")
+    with open(out / "sweep.csv", "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=list(rows[0]))
+        w.writeheader()
+        w.writerows(rows)
+    kept = (out / "m000" / "probes.nc").stat().st_mtime_ns
+    assert [_how_to_run(out / f"m{k:03d}", {"status": r["status"]}) for k, r in enumerate(rows)] == [None, "force", ""]
+    (out / "m001" / "checkpoint.pkl").write_bytes(b"")
+    assert _how_to_run(out / "m001", {"status": "interrupted"}) == "resume"
+    (out / "m001" / "checkpoint.pkl").unlink()
+
+    capsys.readouterr()
+    assert main(["sweep", str(scene_file), "--out", str(out), "--workers", "0", "--vary",
+                 "near_field.dt_s=0.01,0.005", "--resume"]) == 2
+    assert capsys.readouterr().err.strip() == f"{out}/sweep.csv: 3 members, this sweep has 2"
+    assert main(["sweep", str(scene_file), "--out", str(out), "--workers", "0", "--vary",
+                 "near_field.dt_s=0.01,0.005,0.002", "--resume"]) == 2
+    assert "m002.yaml: not the member this sweep makes" in capsys.readouterr().err
+
+    assert main(["sweep", str(scene_file), "--out", str(out), "--workers", "0", "--vary", vary[0], "--resume"]) == 0
+    printed = capsys.readouterr().out
+    assert "m000" not in printed and "m001" in printed and "m002" in printed
+    assert [r["status"] for r in _table(out)] == ["ok", "ok", "ok"]
+    assert (out / "m001" / "probes.nc").is_file() and (out / "m002" / "probes.nc").is_file()
+    assert (out / "m000" / "probes.nc").stat().st_mtime_ns == kept
+    assert not os.path.exists(out / "m001" / ".flume-nest-previous")
