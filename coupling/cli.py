@@ -27,6 +27,7 @@ from __future__ import annotations
 import argparse
 import importlib
 import inspect
+import json
 import shutil
 import sys
 import warnings
@@ -35,7 +36,7 @@ from pathlib import Path
 from coupling.errors import SceneError
 from coupling.output import version, write_text
 from coupling.runner import run_model
-from coupling.scene import load_scene, resolved_yaml
+from coupling.scene import Scene, load_scene, resolved_yaml
 
 __all__ = ["main", "build_parser"]
 
@@ -62,6 +63,27 @@ def cmd_validate(args: argparse.Namespace) -> int:
     print(f"{args.scene}: ok ({scene.name}: {durations})")
     for note in _scene_notes(scene):
         print(f"note: {note}")
+    return 0
+
+
+def scene_json_schema() -> dict:
+    """The scene format as a JSON Schema (draft 2020-12, from the pydantic models: every key, its type, default
+    and description), for editors that complete and check YAML against a schema (e.g. a first line
+    ``# yaml-language-server: $schema=scene.schema.json`` with the YAML language server)."""
+    schema = Scene.model_json_schema()
+    return {"$schema": "https://json-schema.org/draft/2020-12/schema", "title": "flume-nest scene", **schema}
+
+
+def cmd_schema(args: argparse.Namespace) -> int:
+    text = json.dumps(scene_json_schema(), indent=1, ensure_ascii=False) + "\n"
+    if args.out is None:
+        sys.stdout.write(text)
+        return 0
+    out = Path(args.out)
+    if out.exists() and not args.force:
+        _err(f"{out}: exists (use --force to replace it)")
+        return 2
+    write_text(out, text)
     return 0
 
 
@@ -282,6 +304,11 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("validate", help="check a scene file and exit (0 ok, 2 bad)")
     p.add_argument("scene", metavar="SCENE", help="scene YAML file")
     p.set_defaults(func=cmd_validate)
+
+    p = sub.add_parser("schema", help="print the scene format as a JSON Schema (for editors)")
+    p.add_argument("--out", default=None, metavar="FILE", help="write it to FILE instead of standard output")
+    p.add_argument("--force", action="store_true", help="replace an existing FILE")
+    p.set_defaults(func=cmd_schema)
 
     p = sub.add_parser("run", help="run a scene and write its results into DIR")
     p.add_argument("scene", metavar="SCENE", help="scene YAML file")

@@ -270,3 +270,30 @@ def test_warnings_print_as_one_line():
     assert p.stdout.startswith(f"{case}: ok (mase_kirby_1992: far_field 790 s)")
     assert p.stderr.splitlines() == [p.stderr.strip()] and p.stderr.startswith("warning: far_field.wavemaker: kh = ")
     assert "pydantic" not in p.stderr
+
+
+def test_schema_checks_the_shipped_cases_and_catches_a_typo(tmp_path, capsys):
+    """flume-nest schema: the scene format as JSON Schema; every case validates against it, a misspelt key does
+    not, and --out refuses to replace a file without --force."""
+    from pathlib import Path
+
+    import jsonschema
+
+    out = tmp_path / "scene.schema.json"
+    assert main(["schema", "--out", str(out)]) == 0
+    schema = json.loads(out.read_text())
+    assert schema["$schema"].endswith("2020-12/schema")
+    v = jsonschema.Draft202012Validator(schema)
+    cases = sorted((Path(__file__).resolve().parents[2] / "cases").glob("*.yaml"))
+    assert len(cases) >= 10
+    for case in cases:
+        assert not list(v.iter_errors(yaml.safe_load(case.read_text()))), case.name
+    bad = yaml.safe_load(cases[0].read_text())
+    part = "near_field" if "near_field" in bad else "far_field"
+    bad[part]["duration"] = bad[part].pop("duration_s")
+    assert list(v.iter_errors(bad))
+    assert main(["schema", "--out", str(out)]) == 2
+    assert _one_line(capsys) == f"{out}: exists (use --force to replace it)"
+    capsys.readouterr()
+    assert main(["schema"]) == 0
+    assert json.loads(capsys.readouterr().out) == schema
