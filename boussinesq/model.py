@@ -257,6 +257,9 @@ class BoussinesqModel:
         self.recover = _RecoveryFNL(gr, eps) if self.fnl else _Recovery(gr, self.dispersive, eps)
         if self.fnl:
             self._W, self._Q = np.zeros(n), np.zeros(n)
+        # face states of eta and u for the HLL fluxes, filled by the scene's reconstruction (kernels/fv.py)
+        self.reconstruct = fv.RECONSTRUCTIONS[opt.reconstruction]
+        self._faces = [np.zeros(n + 1) for _ in range(4)]  # eta_L eta_R u_L u_R
         self.wall_l = 0 if gr.periodic else 1
         self.wall_r = 0 if gr.periodic else 1
         self.terms = []
@@ -389,6 +392,10 @@ class BoussinesqModel:
         fv.fill_ghosts(P, -1.0, gr.periodic)
         if not u_known:
             self.recover(eta, P, self.u)
+        eL, eR, uL, uR = self._faces
+        if self.wd is None:  # (the wet-dry kernels reconstruct their own states, with the depth)
+            self.reconstruct(eta, eL, eR)
+            self.reconstruct(self.u, uL, uR)
         if self.wd is not None and self.fnl:
             wetdry.rhs_wd_fnl(eta, self.u, P, gr.h, gr.hf, gr.za, gr.zf, self.fmask, gr.dx, self.g, self.wall_l,
                               self.wall_r, self.wd.min_depth_m, re, rp, self._W, self._Q)
@@ -396,15 +403,16 @@ class BoussinesqModel:
             wetdry.rhs_wd(eta, self.u, P, gr.h, gr.hf, gr.zf, self.fmask, gr.dx, self.g, self.wall_l, self.wall_r,
                           self.wd.min_depth_m, re, rp)
         elif self.fnl:
-            fnl.rhs_fnl(eta, self.u, P, gr.h, gr.hf, gr.za, gr.zf, self.fmask, gr.dx, self.g, self.wall_l,
-                        self.wall_r, gr.periodic, re, rp, self._W, self._Q)
+            fnl.rhs_fnl(eta, self.u, P, gr.h, gr.hf, gr.za, gr.zf, self.fmask, eL, eR, uL, uR, gr.dx, self.g,
+                        self.wall_l, self.wall_r, gr.periodic, re, rp, self._W, self._Q)
         elif self.breaking is not None:
-            fv.rhs_nwogu_masked(eta, self.u, P, gr.h, gr.hf, gr.zf, self.fmask, gr.dx, self.g, self.wall_l,
-                                self.wall_r, re, rp)
+            fv.rhs_nwogu_masked(eta, self.u, P, gr.h, gr.hf, gr.zf, self.fmask, eL, eR, uL, uR, gr.dx, self.g,
+                                self.wall_l, self.wall_r, re, rp)
         elif self.dispersive:
-            fv.rhs_nwogu(eta, self.u, P, gr.h, gr.hf, gr.zf, gr.dx, self.g, self.wall_l, self.wall_r, re, rp)
+            fv.rhs_nwogu(eta, self.u, P, gr.h, gr.hf, gr.zf, eL, eR, uL, uR, gr.dx, self.g, self.wall_l, self.wall_r,
+                         re, rp)
         else:
-            fv.rhs_nswe(eta, self.u, gr.h, gr.hf, gr.dx, self.g, self.wall_l, self.wall_r, re, rp)
+            fv.rhs_nswe(eta, self.u, gr.h, gr.hf, eL, eR, uL, uR, gr.dx, self.g, self.wall_l, self.wall_r, re, rp)
         for term in self.terms:
             term(t, eta, self.u, P, re, rp)
 

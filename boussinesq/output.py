@@ -13,7 +13,7 @@ import math
 import numpy as np
 import xarray as xr
 
-NG = 2
+from .kernels.fv import NG
 
 
 def _attrs(units, long_name, standard_name=None, **kw):

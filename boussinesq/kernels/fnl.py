@@ -95,7 +95,7 @@ def _md_face_fnl(eta, u, h, hf, zf, f, inv2dx2):
 
 
 @njit(cache=True)
-def rhs_fnl(eta, u, P, h, hf, za, zf, fmask, dx, g, wall_left, wall_right, periodic, reta, rP, W, Q):
+def rhs_fnl(eta, u, P, h, hf, za, zf, fmask, eL, eR, uL, uR, dx, g, wall_left, wall_right, periodic, reta, rP, W, Q):
     """Fully nonlinear right-hand sides (module docstring). fmask multiplies M_d, V2 and the eta_t term
     (0 next to breaking cells). W, Q: work arrays of length n."""
     n = eta.shape[0]
@@ -103,13 +103,13 @@ def rhs_fnl(eta, u, P, h, hf, za, zf, fmask, dx, g, wall_left, wall_right, perio
     f1 = n - NG
     inv_dx = 1.0 / dx
     inv2dx2 = 0.5 / (dx * dx)
-    fm_prev, fp_prev = _hll_face(eta, u, hf[f0], f0, g)
+    fm_prev, fp_prev = _hll_face(eL, eR, uL, uR, hf[f0], f0, g)
     md_prev = _md_face_fnl(eta, u, h, hf, zf, f0, inv2dx2) * fmask[f0]
     if wall_left:
         fm_prev = 0.0
         md_prev = 0.0
     for f in range(f0 + 1, f1 + 1):
-        fm, fp = _hll_face(eta, u, hf[f], f, g)
+        fm, fp = _hll_face(eL, eR, uL, uR, hf[f], f, g)
         md = _md_face_fnl(eta, u, h, hf, zf, f, inv2dx2) * fmask[f]
         if f == f1 and wall_right:
             fm = 0.0

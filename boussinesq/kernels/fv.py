@@ -9,11 +9,17 @@ written in the conservative form of Shi et al. (2012, eqs. 5-6, 1D, weakly nonli
     H = h + eta,   P = H (u + V1),   V1 = z_a^2/2 u_xx + z_a (h u)_xx,
     M_d = h [ (z_a^2/2 - h^2/6) u_xx + (z_a + h/2) (h u)_xx ]                  (Nwogu eq. 2.27 flux)
 
-Grid: cells 0..n-1 with NG = 2 ghost cells on each side; face f lies between cells f-1 and f.
-Discrete fluxes at interior faces f = NG .. n-NG:
-    MUSCL (van Leer limiter) on eta and u:  q_L = q_{f-1} + phi(q_{f-1}-q_{f-2}, q_f-q_{f-1})/2,
+Grid: cells 0..n-1 with NG = 3 ghost cells on each side (the five-cell stencil of WENO5); face f lies between
+cells f-1 and f.  Discrete fluxes at interior faces f = NG .. n-NG, from face states q_L, q_R of eta and u that a
+reconstruction kernel fills first (``far_field.reconstruction``, chosen when the model is built):
+    ``muscl`` (:func:`muscl_faces`, the default), MUSCL with the van Leer limiter:
+                                            q_L = q_{f-1} + phi(q_{f-1}-q_{f-2}, q_f-q_{f-1})/2,
                                             q_R = q_f     - phi(q_f-q_{f-1},  q_{f+1}-q_f)/2,
-    phi(a, b) = 2ab/(a+b) if ab > 0 else 0;
+    phi(a, b) = 2ab/(a+b) if ab > 0 else 0  (second order away from extrema; its upwind dissipation takes
+    ~1.2 % of a wave's height per wavelength at 32 cells per wavelength, falling as dx^3:
+    tests/convergence/test_bous_wave_damping.py);
+    ``weno5`` (:func:`weno5_faces`), fifth-order WENO-Z (Borges et al. 2008; Jiang & Shu 1996 stencils) from the
+    five cells f-3 .. f+1 (q_L) and f-2 .. f+2 (q_R); its dissipation falls as dx^5;
     HLL (Harten, Lax & van Leer 1983, Davis speeds s_L = min(u_L-c_L, u_R-c_R), s_R = max(u_L+c_L, u_R+c_R)):
     F = (s_R F_L - s_L F_R + s_L s_R (U_R - U_L)) / (s_R - s_L),  U = (eta, H u);
     M_d at faces with u_xx|_f = (u_{f+1} - u_f - u_{f-1} + u_{f-2}) / (2 dx^2) (same for h u).
@@ -24,7 +30,7 @@ same face depths as the flux, so still water (eta = const, u = 0) gives exactly 
 import numpy as np
 from numba import njit
 
-NG = 2
+NG = 3
 
 
 @njit(cache=True, inline="always")
@@ -34,13 +40,60 @@ def _vanleer(a, b):
     return 0.0
 
 
+@njit(cache=True)
+def muscl_faces(q, qL, qR):
+    """Face states q_L[f], q_R[f] at faces f = NG .. n-NG: MUSCL with the van Leer limiter (module docstring)."""
+    n = q.shape[0]
+    for f in range(NG, n - NG + 1):
+        qL[f] = q[f - 1] + 0.5 * _vanleer(q[f - 1] - q[f - 2], q[f] - q[f - 1])
+        qR[f] = q[f] - 0.5 * _vanleer(q[f] - q[f - 1], q[f + 1] - q[f])
+
+
+WENO_EPS = 1e-40  # keeps the weights finite on a flat field; far below any beta of a resolved wave
+
+
 @njit(cache=True, inline="always")
-def _hll_face(eta, u, hf, f, g):
-    """HLL fluxes (mass, momentum) at face f from MUSCL states."""
-    eL = eta[f - 1] + 0.5 * _vanleer(eta[f - 1] - eta[f - 2], eta[f] - eta[f - 1])
-    eR = eta[f] - 0.5 * _vanleer(eta[f] - eta[f - 1], eta[f + 1] - eta[f])
-    uL = u[f - 1] + 0.5 * _vanleer(u[f - 1] - u[f - 2], u[f] - u[f - 1])
-    uR = u[f] - 0.5 * _vanleer(u[f] - u[f - 1], u[f + 1] - u[f])
+def _weno5z(a, b, c, d, e):
+    """WENO-Z value at the face between c and d from the five cells a b c d e (upwind side a..c):
+
+        q0 = (2a - 7b + 11c)/6,  q1 = (-b + 5c + 2d)/6,  q2 = (2c + 5d - e)/6
+        beta0 = 13/12 (a - 2b + c)^2 + 1/4 (a - 4b + 3c)^2,  beta1 = 13/12 (b - 2c + d)^2 + 1/4 (b - d)^2,
+        beta2 = 13/12 (c - 2d + e)^2 + 1/4 (3c - 4d + e)^2,  tau = |beta0 - beta2|,
+        alpha_k = d_k (1 + tau / (beta_k + eps)),  (d0, d1, d2) = (1, 6, 3)/10,  q = sum alpha_k q_k / sum alpha_k
+    """
+    q0 = (2.0 * a - 7.0 * b + 11.0 * c) / 6.0
+    q1 = (-b + 5.0 * c + 2.0 * d) / 6.0
+    q2 = (2.0 * c + 5.0 * d - e) / 6.0
+    b0 = 13.0 / 12.0 * (a - 2.0 * b + c) ** 2 + 0.25 * (a - 4.0 * b + 3.0 * c) ** 2
+    b1 = 13.0 / 12.0 * (b - 2.0 * c + d) ** 2 + 0.25 * (b - d) ** 2
+    b2 = 13.0 / 12.0 * (c - 2.0 * d + e) ** 2 + 0.25 * (3.0 * c - 4.0 * d + e) ** 2
+    tau = abs(b0 - b2)
+    a0 = 0.1 * (1.0 + tau / (b0 + WENO_EPS))
+    a1 = 0.6 * (1.0 + tau / (b1 + WENO_EPS))
+    a2 = 0.3 * (1.0 + tau / (b2 + WENO_EPS))
+    return (a0 * q0 + a1 * q1 + a2 * q2) / (a0 + a1 + a2)
+
+
+@njit(cache=True)
+def weno5_faces(q, qL, qR):
+    """Face states q_L[f], q_R[f] at faces f = NG .. n-NG: fifth-order WENO-Z (module docstring, :func:`_weno5z`;
+    q_R mirrors q_L: the cells f+1 .. f-3 read backwards)."""
+    n = q.shape[0]
+    for f in range(NG, n - NG + 1):
+        qL[f] = _weno5z(q[f - 3], q[f - 2], q[f - 1], q[f], q[f + 1])
+        qR[f] = _weno5z(q[f + 2], q[f + 1], q[f], q[f - 1], q[f - 2])
+
+
+RECONSTRUCTIONS = {"muscl": muscl_faces, "weno5": weno5_faces}
+
+
+@njit(cache=True, inline="always")
+def _hll_face(eLa, eRa, uLa, uRa, hf, f, g):
+    """HLL fluxes (mass, momentum) at face f from the face states (eta_L, eta_R, u_L, u_R arrays)."""
+    eL = eLa[f]
+    eR = eRa[f]
+    uL = uLa[f]
+    uR = uRa[f]
     HL = max(hf + eL, 0.0)
     HR = max(hf + eR, 0.0)
     cL = np.sqrt(g * HL)
@@ -62,20 +115,21 @@ def _hll_face(eta, u, hf, f, g):
 
 
 @njit(cache=True)
-def rhs_nswe(eta, u, h, hf, dx, g, wall_left, wall_right, reta, rP):
+def rhs_nswe(eta, u, h, hf, eL, eR, uL, uR, dx, g, wall_left, wall_right, reta, rP):
     """Nonlinear shallow water (P = H u): eta_t = -(Hu)_x, (Hu)_t = -(Hu^2 + g eta^2/2 + g h eta)_x + g eta h_x.
 
     Interior cells NG..n-NG-1 of reta, rP are overwritten. wall_* = 1 zeroes the mass flux at that end face.
+    eL, eR, uL, uR: the face states of eta and u (a reconstruction kernel, module docstring).
     """
     n = eta.shape[0]
     f0 = NG
     f1 = n - NG
     inv_dx = 1.0 / dx
-    fm_prev, fp_prev = _hll_face(eta, u, hf[f0], f0, g)
+    fm_prev, fp_prev = _hll_face(eL, eR, uL, uR, hf[f0], f0, g)
     if wall_left:
         fm_prev = 0.0
     for f in range(f0 + 1, f1 + 1):
-        fm, fp = _hll_face(eta, u, hf[f], f, g)
+        fm, fp = _hll_face(eL, eR, uL, uR, hf[f], f, g)
         if f == f1 and wall_right:
             fm = 0.0
         i = f - 1
@@ -95,20 +149,20 @@ def _md_face(u, h, hf, zf, f, inv2dx2):
 
 
 @njit(cache=True)
-def rhs_nwogu(eta, u, P, h, hf, zf, dx, g, wall_left, wall_right, reta, rP):
+def rhs_nwogu(eta, u, P, h, hf, zf, eL, eR, uL, uR, dx, g, wall_left, wall_right, reta, rP):
     """Nwogu (1993) in the conservative form of the module docstring (mass and momentum, all terms)."""
     n = eta.shape[0]
     f0 = NG
     f1 = n - NG
     inv_dx = 1.0 / dx
     inv2dx2 = 0.5 / (dx * dx)
-    fm_prev, fp_prev = _hll_face(eta, u, hf[f0], f0, g)
+    fm_prev, fp_prev = _hll_face(eL, eR, uL, uR, hf[f0], f0, g)
     md_prev = _md_face(u, h, hf, zf, f0, inv2dx2)
     if wall_left:
         fm_prev = 0.0
         md_prev = 0.0
     for f in range(f0 + 1, f1 + 1):
-        fm, fp = _hll_face(eta, u, hf[f], f, g)
+        fm, fp = _hll_face(eL, eR, uL, uR, hf[f], f, g)
         md = _md_face(u, h, hf, zf, f, inv2dx2)
         if f == f1 and wall_right:
             fm = 0.0
@@ -179,7 +233,7 @@ def first_nonfinite(q):
 
 
 @njit(cache=True)
-def rhs_nwogu_masked(eta, u, P, h, hf, zf, fmask, dx, g, wall_left, wall_right, reta, rP):
+def rhs_nwogu_masked(eta, u, P, h, hf, zf, fmask, eL, eR, uL, uR, dx, g, wall_left, wall_right, reta, rP):
     """``rhs_nwogu`` with the dispersive flux M_d multiplied by a face mask (0 next to breaking cells,
     Tonelli & Petti 2009: nonlinear shallow water where the wave breaks; 1 elsewhere)."""
     n = eta.shape[0]
@@ -187,13 +241,13 @@ def rhs_nwogu_masked(eta, u, P, h, hf, zf, fmask, dx, g, wall_left, wall_right, 
     f1 = n - NG
     inv_dx = 1.0 / dx
     inv2dx2 = 0.5 / (dx * dx)
-    fm_prev, fp_prev = _hll_face(eta, u, hf[f0], f0, g)
+    fm_prev, fp_prev = _hll_face(eL, eR, uL, uR, hf[f0], f0, g)
     md_prev = _md_face(u, h, hf, zf, f0, inv2dx2) * fmask[f0]
     if wall_left:
         fm_prev = 0.0
         md_prev = 0.0
     for f in range(f0 + 1, f1 + 1):
-        fm, fp = _hll_face(eta, u, hf[f], f, g)
+        fm, fp = _hll_face(eL, eR, uL, uR, hf[f], f, g)
         md = _md_face(u, h, hf, zf, f, inv2dx2) * fmask[f]
         if f == f1 and wall_right:
             fm = 0.0

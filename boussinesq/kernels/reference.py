@@ -3,12 +3,37 @@ docstrings, written array-wise with no loops over cells."""
 
 import numpy as np
 
-NG = 2
+from .fv import NG
 
 
 def vanleer(a, b):
     with np.errstate(divide="ignore", invalid="ignore"):
         return np.where(a * b > 0, 2 * a * b / (a + b), 0.0)
+
+
+def muscl_faces(q):
+    """(q_L, q_R) at faces NG .. n-NG: MUSCL, van Leer (kernels.fv.muscl_faces)."""
+    n = q.shape[0]
+    f = np.arange(NG, n - NG + 1)
+    return (q[f - 1] + 0.5 * vanleer(q[f - 1] - q[f - 2], q[f] - q[f - 1]),
+            q[f] - 0.5 * vanleer(q[f] - q[f - 1], q[f + 1] - q[f]))
+
+
+def _weno5z(a, b, c, d, e, eps=1e-40):
+    cand = np.array([(2 * a - 7 * b + 11 * c) / 6, (-b + 5 * c + 2 * d) / 6, (2 * c + 5 * d - e) / 6])
+    beta = np.array([13 / 12 * (a - 2 * b + c) ** 2 + (a - 4 * b + 3 * c) ** 2 / 4,
+                     13 / 12 * (b - 2 * c + d) ** 2 + (b - d) ** 2 / 4,
+                     13 / 12 * (c - 2 * d + e) ** 2 + (3 * c - 4 * d + e) ** 2 / 4])
+    alpha = np.array([0.1, 0.6, 0.3])[:, None] * (1 + np.abs(beta[0] - beta[2]) / (beta + eps))
+    return (alpha * cand).sum(axis=0) / alpha.sum(axis=0)
+
+
+def weno5_faces(q):
+    """(q_L, q_R) at faces NG .. n-NG: WENO-Z (kernels.fv.weno5_faces)."""
+    n = q.shape[0]
+    f = np.arange(NG, n - NG + 1)
+    return (_weno5z(q[f - 3], q[f - 2], q[f - 1], q[f], q[f + 1]),
+            _weno5z(q[f + 2], q[f + 1], q[f], q[f - 1], q[f - 2]))
 
 
 def hll_faces(eta, u, hf, g):

@@ -1,12 +1,12 @@
 """Optional source/sink terms, each a kernel adding to the right-hand sides (reta, rP) of interior cells.
 
-Index convention as in ``fv``: arrays carry NG = 2 ghost cells; ``i0`` is the first array index of a region.
+Index convention as in ``fv``: arrays carry NG ghost cells (kernels.fv.NG); ``i0`` is the first array index of a region.
 """
 
 import numpy as np
 from numba import njit
 
-NG = 2
+from .fv import NG
 
 
 @njit(cache=True)

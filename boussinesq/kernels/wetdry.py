@@ -11,6 +11,8 @@ HLL flux F* of (H, Hu) with the states (H*, u). Cell update (b = -h, the bed ele
 
 which is exactly at rest for a lake (eta = const where wet, H = 0 where dry) and keeps H >= 0 for CFL <= 1/2.
 Velocities near H -> 0 are desingularised: u = 2 H P / (H^2 + max(H^2, eps^2)) (Kurganov & Petrova 2007).
+These kernels reconstruct their own MUSCL face states (with the depth), so a scene with wet_dry runs
+``reconstruction: muscl`` only; they read the NG = 3 ghost cells of ``fv`` like every kernel.
 """
 
 import numpy as np

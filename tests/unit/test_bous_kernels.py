@@ -21,13 +21,52 @@ def state():
     return dict(h=h, hf=hf, eta=eta, u=u, P=P, zf=zf, dx=0.037, g=9.81)
 
 
+def faces(s):
+    """eta_L, eta_R, u_L, u_R of the state by the default reconstruction (MUSCL, van Leer)."""
+    n = s["eta"].shape[0]
+    out = [np.full(n + 1, np.nan) for _ in range(4)]
+    fv.muscl_faces(s["eta"], out[0], out[1])
+    fv.muscl_faces(s["u"], out[2], out[3])
+    return out
+
+
+@pytest.mark.parametrize("name", ["muscl", "weno5"])
+def test_reconstructions_match_reference(state, name):
+    q = state["eta"]
+    n = q.shape[0]
+    qL, qR = np.full(n + 1, np.nan), np.full(n + 1, np.nan)
+    fv.RECONSTRUCTIONS[name](q, qL, qR)
+    rL, rR = getattr(ref, f"{name}_faces")(q)
+    np.testing.assert_allclose(qL[NG:n - NG + 1], rL, rtol=1e-13, atol=1e-15)
+    np.testing.assert_allclose(qR[NG:n - NG + 1], rR, rtol=1e-13, atol=1e-15)
+
+
+def test_weno5_is_fifth_order_on_a_smooth_field():
+    """Face values from the cell averages of sin(x): the error falls as dx^5 (WENO-Z keeps the order at the
+    extrema, where a TVD limiter clips), MUSCL's as dx^2."""
+    errs = {"muscl": [], "weno5": []}
+    for ncell in (16, 32, 64):
+        dx = 2 * np.pi / ncell
+        xc = (np.arange(ncell + 2 * NG) - NG + 0.5) * dx
+        q = (np.cos(xc - dx / 2) - np.cos(xc + dx / 2)) / dx  # cell averages of sin
+        xf = (np.arange(ncell + 2 * NG + 1) - NG) * dx
+        for name in errs:
+            qL, qR = np.zeros(q.size + 1), np.zeros(q.size + 1)
+            fv.RECONSTRUCTIONS[name](q, qL, qR)
+            f = slice(NG, q.size - NG + 1)
+            errs[name].append(max(np.abs(qL[f] - np.sin(xf[f])).max(), np.abs(qR[f] - np.sin(xf[f])).max()))
+    order = {k: np.log2(np.array(v[:-1]) / np.array(v[1:])) for k, v in errs.items()}
+    assert order["weno5"].min() > 4.5, order
+    assert 1.5 < order["muscl"].min() < 2.5, order
+
+
 @pytest.mark.parametrize("walls", [(0, 0), (1, 1), (1, 0)])
 def test_rhs_nwogu_matches_reference(state, walls):
     s = state
     n = s["eta"].shape[0]
     re = np.full(n, np.nan)
     rp = np.full(n, np.nan)
-    fv.rhs_nwogu(s["eta"], s["u"], s["P"], s["h"], s["hf"], s["zf"], s["dx"], s["g"], *walls, re, rp)
+    fv.rhs_nwogu(s["eta"], s["u"], s["P"], s["h"], s["hf"], s["zf"], *faces(s), s["dx"], s["g"], *walls, re, rp)
     re_ref, rp_ref = ref.rhs_nwogu(s["eta"], s["u"], s["P"], s["h"], s["hf"], s["zf"], s["dx"], s["g"], *walls)
     np.testing.assert_allclose(re[NG:-NG], re_ref, rtol=1e-12, atol=1e-12)
     np.testing.assert_allclose(rp[NG:-NG], rp_ref, rtol=1e-12, atol=1e-12)
@@ -39,7 +78,7 @@ def test_rhs_nswe_matches_reference(state, walls):
     n = s["eta"].shape[0]
     re = np.zeros(n)
     rp = np.zeros(n)
-    fv.rhs_nswe(s["eta"], s["u"], s["h"], s["hf"], s["dx"], s["g"], *walls, re, rp)
+    fv.rhs_nswe(s["eta"], s["u"], s["h"], s["hf"], *faces(s), s["dx"], s["g"], *walls, re, rp)
     re_ref, rp_ref = ref.rhs_nswe(s["eta"], s["u"], s["h"], s["hf"], s["dx"], s["g"], *walls)
     np.testing.assert_allclose(re[NG:-NG], re_ref, rtol=1e-12, atol=1e-12)
     np.testing.assert_allclose(rp[NG:-NG], rp_ref, rtol=1e-12, atol=1e-12)
@@ -117,12 +156,13 @@ def test_terms_match_reference(state):
 
 
 def test_fill_ghosts_wall_and_periodic():
-    q = np.arange(10.0)
+    assert NG == 3
+    q = np.arange(12.0)
     fv.fill_ghosts(q, -1.0, False)
-    assert list(q[:2]) == [-3.0, -2.0] and list(q[-2:]) == [-7.0, -6.0]
-    q = np.arange(10.0)
+    assert list(q[:3]) == [-5.0, -4.0, -3.0] and list(q[-3:]) == [-8.0, -7.0, -6.0]
+    q = np.arange(12.0)
     fv.fill_ghosts(q, 1.0, True)
-    assert list(q[:2]) == [6.0, 7.0] and list(q[-2:]) == [2.0, 3.0]
+    assert list(q[:3]) == [6.0, 7.0, 8.0] and list(q[-3:]) == [3.0, 4.0, 5.0]
 
 
 def test_masked_rhs_and_breaking_mask_match_reference(state):
@@ -131,15 +171,16 @@ def test_masked_rhs_and_breaking_mask_match_reference(state):
     rng = np.random.default_rng(11)
     fmask = (rng.random(n + 1) > 0.3).astype(float)
     re, rp = np.zeros(n), np.zeros(n)
-    fv.rhs_nwogu_masked(s["eta"], s["u"], s["P"], s["h"], s["hf"], s["zf"], fmask, s["dx"], s["g"], 1, 1, re, rp)
+    fv.rhs_nwogu_masked(s["eta"], s["u"], s["P"], s["h"], s["hf"], s["zf"], fmask, *faces(s), s["dx"], s["g"], 1, 1,
+                        re, rp)
     er, pr = ref.rhs_nwogu_masked(s["eta"], s["u"], s["P"], s["h"], s["hf"], s["zf"], fmask, s["dx"], s["g"], 1, 1)
     np.testing.assert_allclose(re[NG:-NG], er, rtol=1e-12, atol=1e-12)
     np.testing.assert_allclose(rp[NG:-NG], pr, rtol=1e-12, atol=1e-12)
     # all-ones mask = unmasked kernel
     re2, rp2 = np.zeros(n), np.zeros(n)
-    fv.rhs_nwogu(s["eta"], s["u"], s["P"], s["h"], s["hf"], s["zf"], s["dx"], s["g"], 1, 1, re2, rp2)
-    fv.rhs_nwogu_masked(s["eta"], s["u"], s["P"], s["h"], s["hf"], s["zf"], np.ones(n + 1), s["dx"], s["g"], 1, 1,
-                        re, rp)
+    fv.rhs_nwogu(s["eta"], s["u"], s["P"], s["h"], s["hf"], s["zf"], *faces(s), s["dx"], s["g"], 1, 1, re2, rp2)
+    fv.rhs_nwogu_masked(s["eta"], s["u"], s["P"], s["h"], s["hf"], s["zf"], np.ones(n + 1), *faces(s), s["dx"],
+                        s["g"], 1, 1, re, rp)
     np.testing.assert_array_equal(re[NG:-NG], re2[NG:-NG])
     # breaking mask
     h = 0.1 + rng.random(n)
@@ -166,8 +207,8 @@ def test_fnl_kernels_match_reference(state, periodic):
     walls = (0, 0) if periodic else (1, 1)
     re, rp = np.zeros(n), np.zeros(n)
     W, Q = np.zeros(n), np.zeros(n)
-    fnl.rhs_fnl(s["eta"], s["u"], s["P"], s["h"], s["hf"], za, s["zf"], fmask, s["dx"], s["g"], *walls, periodic,
-                re, rp, W, Q)
+    fnl.rhs_fnl(s["eta"], s["u"], s["P"], s["h"], s["hf"], za, s["zf"], fmask, *faces(s), s["dx"], s["g"], *walls,
+                periodic, re, rp, W, Q)
     er, pr = ref.rhs_fnl(s["eta"], s["u"], s["P"], s["h"], s["hf"], za, s["zf"], fmask, s["dx"], s["g"], *walls,
                          periodic)
     np.testing.assert_allclose(re[NG:-NG], er, rtol=1e-12, atol=1e-12)

@@ -26,9 +26,10 @@ PERIOD = {"A": 2.02, "C": 1.01}
 HEIGHT = {"A": 0.02, "C": 0.041}
 
 
-def run_case(case, equations="nwogu"):
+def run_case(case, equations="nwogu", **options):
     d = yaml.safe_load(CASE.read_text())["far_field"]
     d["equations"] = equations
+    d.update(options)
     d["wavemaker"].update(period_s=PERIOD[case], height_m=HEIGHT[case])
     d.pop("output_interval_s", None)
     d["section_interval_s"] = 0.01
@@ -40,7 +41,7 @@ def run_case(case, equations="nwogu"):
     model = {x_of[str(n)]: ds.eta.sel(gauge=n).values for n in ds.gauge.values}
     sel = {x: v for x, v in lab.items() if x >= 10.0}  # gauges 4-11
     tau, nrms, harm = V.score(ds.time.values, model, sel, (40.0, 55.0), PERIOD[case])
-    print(f"\nBeji-Battjes case {case} ({equations}): one time offset tau = {tau:.3f} s")
+    print(f"\nBeji-Battjes case {case} ({equations}, {options or 'case options'}): one time offset tau = {tau:.3f} s")
     print("gauge  x[m]  nRMS   harmonics 1-3 lab [mm]      model [mm]")
     for x in sel:
         print(f"WG{V.LUTH_NUMBER[x]:<3d} {x:5.1f}  {nrms[x]:.3f}  {np.round(1000 * harm[x][0], 2)}  "
@@ -97,3 +98,13 @@ def test_fully_nonlinear_reported(case, guard):
     0.22 / 0.57), case C 0.281 / 0.482. Guards at the measured level (non-regression), not targets."""
     med, worst, *_ = run_case(case, "fully_nonlinear")
     assert med <= guard[0] and worst <= guard[1]
+
+
+def test_case_a_weno5_at_twice_the_spacing():
+    """``reconstruction: weno5`` at dx = 0.04 m (half the cells, 6 s against 9 s) meets case A's targets: median
+    0.196, worst 0.468 (MUSCL at 0.04 m: 0.318 / 0.564, missed; at 0.02 m, the case: 0.212 / 0.484; at 0.01 m
+    0.200 / 0.511 -- the converged model's worst gauge is ~0.51-0.52, weno5 at 0.02 / 0.01 m gives 0.521, which
+    MUSCL's damping at 0.02 m hides; 2026-12-24)."""
+    med, worst, *_ = run_case("A", reconstruction="weno5", dx_m=0.04)
+    assert med <= 0.22
+    assert worst <= 0.50
