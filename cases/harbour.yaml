@@ -83,6 +83,16 @@
 #   moment about the heel: largest 386 kN m/m (0.73 of Goda's 528), per-wave 264 (0.50).  The eight seeds again
 #   with it (same sweep recipe, 11.5 min): pooled q_crest 9.3e-2 m3/s/m (95 % 6.2e-2 ... 1.27e-1, 39 of 58 waves),
 #   0.56 of EurOtop (inside its 90 % band 5.7e-2 ... 2.8e-1), 0.98 of Goda 2009 (12-22 without: 9.2e-2, 0.55, 0.97).
+#   FAR FIELD RECONSTRUCTION (2026-12-24; far_field.reconstruction: weno5, this case's setting since).  MUSCL's
+#   numerical damping took 6.7 % off the toe Hm0 at dx = 1 m: over the whole far-field record the toe Hm0 converges
+#   to ~2.645 m, MUSCL gives 2.468 / 2.613 / 2.641 m at dx = 1 / 0.5 / 0.25 m, WENO5 2.523 / 2.620 / 2.640 m at
+#   dx = 2 / 1 / 0.5 m (README "The far field").  The eight seeds with it (same sweep recipe plus `--vary
+#   far_field.reconstruction=weno5`, 14 min on 2 workers): energy-pooled toe Hm0 2.464 m (MUSCL, 12-22: 2.33 m),
+#   T_m-1,0 9.08 s; pooled q_crest 9.6e-2 m3/s/m (95 % 6.8e-2 ... 1.32e-1, 43 of 61 waves overtop), 0.50 of EurOtop
+#   2018 (0.193, inside its 90 % band 6.5e-2 ... 3.2e-1) and 0.83 of Goda 2009 (0.115); q_apron_end 5.5e-2.  So
+#   the simulated q moved by +3 % while the formulas, fed the higher toe waves, rose by 15-21 %: the earlier "0.98 of
+#   Goda" was partly the far field's damping.  Wall: per-wave peaks' wave part 104 kN/m (0.55 of Goda 2000's 189),
+#   largest 245 kN/m (1.30, seed 4 at 68.1 s); moment per wave 0.46 of Goda's, largest 1.03.
 #
 # Run time (end to end, `flume-nest run cases/harbour.yaml --out DIR` or benchmarks/nest_harbour.py): idle box,
 # 2026-12-16: 132.5 s (far field 1.1 s, coupler 0.05 s, near field 130.7 s for 15 007 steps, 2.9e5 fluid
@@ -98,6 +108,7 @@ far_field:
   dx_m: 1.0
   cfl: 0.4
   equations: nwogu
+  reconstruction: weno5   # header "FAR FIELD RECONSTRUCTION": the toe Hm0 within 1 % of converged at dx = 1 m
   bathymetry: [[0.0, 12.0], [300.0, 12.0], [612.0, 4.2], [700.0, 4.2]]
   wavemaker: {type: jonswap, x_m: 150.0, hs_m: 2.5, tp_s: 9.0, gamma: 3.3, f_max_hz: 0.2, seed: 1, ramp_s: 18.0}
   sponges:

@@ -12,6 +12,8 @@
 # Expected q (coupling.formulas, h = 4.2 m, tan(theta) = 1/40, Rc = 1.5 m): EurOtop 2018 eq 7.7 (impulsive,
 # h^2/(Hm0 L_m-1,0) = 0.042) 0.28 m3/s/m, Goda 2009 0.16 m3/s/m.
 #   flume-nest run cases/harbour_fine.yaml --out DIR && flume-nest report DIR --freeboard 1.5 --skip 30
+# The run saves a checkpoint every 10 minutes (~41 MB, DIR/checkpoint.pkl) and at a Ctrl-C: a stopped run goes on
+# with `flume-nest run cases/harbour_fine.yaml --out DIR --resume` and gives what an unbroken one gives.
 # Run (2026-12-23 late, this scene without the behind_paddle outflow, 2 threads, a sweep sharing the box for the
 # second half): the near field ran 594.8 s of the 900 (149 924 steps, 4 523 s, 7.6 s per simulated second, 3.9e5
 # particle-steps/s, 6.7 PPE iterations per step) and then stopped, as it should, with its last good state: one
