@@ -260,6 +260,10 @@ class BoussinesqModel:
         # face states of eta and u for the HLL fluxes, filled by the scene's reconstruction (kernels/fv.py)
         self.reconstruct = fv.RECONSTRUCTIONS[opt.reconstruction]
         self._faces = [np.zeros(n + 1) for _ in range(4)]  # eta_L eta_R u_L u_R
+        if self.wd is not None:  # with the depth H = h + eta, and MUSCL next to dry cells
+            self.reconstruct_wd = fv.RECONSTRUCTIONS_WD[opt.reconstruction]
+            self._faces_H = [np.zeros(n + 1) for _ in range(2)]
+            self._H = np.zeros(n)
         self.wall_l = 0 if gr.periodic else 1
         self.wall_r = 0 if gr.periodic else 1
         self.terms = []
@@ -393,15 +397,21 @@ class BoussinesqModel:
         if not u_known:
             self.recover(eta, P, self.u)
         eL, eR, uL, uR = self._faces
-        if self.wd is None:  # (the wet-dry kernels reconstruct their own states, with the depth)
+        if self.wd is None:
             self.reconstruct(eta, eL, eR)
             self.reconstruct(self.u, uL, uR)
+        else:
+            H, (HL, HR), eps = self._H, self._faces_H, self.wd.min_depth_m
+            np.add(gr.h, eta, out=H)
+            self.reconstruct_wd(H, H, eps, HL, HR)
+            self.reconstruct_wd(eta, H, eps, eL, eR)
+            self.reconstruct_wd(self.u, H, eps, uL, uR)
         if self.wd is not None and self.fnl:
-            wetdry.rhs_wd_fnl(eta, self.u, P, gr.h, gr.hf, gr.za, gr.zf, self.fmask, gr.dx, self.g, self.wall_l,
-                              self.wall_r, self.wd.min_depth_m, re, rp, self._W, self._Q)
+            wetdry.rhs_wd_fnl(eta, self.u, P, gr.h, gr.hf, gr.za, gr.zf, self.fmask, eL, eR, uL, uR, HL, HR, gr.dx,
+                              self.g, self.wall_l, self.wall_r, eps, re, rp, self._W, self._Q)
         elif self.wd is not None:
-            wetdry.rhs_wd(eta, self.u, P, gr.h, gr.hf, gr.zf, self.fmask, gr.dx, self.g, self.wall_l, self.wall_r,
-                          self.wd.min_depth_m, re, rp)
+            wetdry.rhs_wd(eta, self.u, P, gr.h, gr.hf, gr.zf, self.fmask, eL, eR, uL, uR, HL, HR, gr.dx, self.g,
+                          self.wall_l, self.wall_r, eps, re, rp)
         elif self.fnl:
             fnl.rhs_fnl(eta, self.u, P, gr.h, gr.hf, gr.za, gr.zf, self.fmask, eL, eR, uL, uR, gr.dx, self.g,
                         self.wall_l, self.wall_r, gr.periodic, re, rp, self._W, self._Q)

@@ -210,8 +210,8 @@ class FarField(_Strict):
     wet_dry: WetDry | None = None
     reconstruction: Literal["muscl", "weno5"] = Field(
         "muscl", description="face states of the HLL fluxes: 'muscl' (van Leer limiter; its numerical damping "
-                             "falls as dx^3) or 'weno5' (fifth-order WENO-Z: as dx^5; not with wet_dry); "
-                             "boussinesq/kernels/fv.py")
+                             "falls as dx^3) or 'weno5' (fifth-order WENO-Z: as dx^5; with wet_dry, MUSCL next to "
+                             "dry cells); boussinesq/kernels/fv.py")
     gauges: list[NamedPoint] = Field(default_factory=list)
     sections: list[NamedPoint] = Field(default_factory=list)
     output_interval_s: float | None = Field(None, gt=0, description="farfield.nc interval [s] (None = no file)")
@@ -296,9 +296,6 @@ class FarField(_Strict):
             raise ValueError(f"bathymetry: depth_m must be > 0 (water) everywhere; found {hc[i]:.4g} m at "
                              f"x = {xc[i]:.4g} m (or add 'wet_dry:' for a shoreline)")
         lo, hi = self.x_min_m, self.x_max_m
-        if self.wet_dry is not None and self.reconstruction != "muscl":
-            raise ValueError(f"reconstruction: '{self.reconstruction}' is not available with wet_dry (its shoreline "
-                             f"fluxes reconstruct the depth with MUSCL); use 'muscl'")
         if self.wet_dry is not None and self.boundary_left == "periodic":
             raise ValueError("wet_dry: not available with periodic boundaries")
         for i, p in enumerate(self.sections):

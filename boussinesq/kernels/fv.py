@@ -19,7 +19,8 @@ reconstruction kernel fills first (``far_field.reconstruction``, chosen when the
     ~1.2 % of a wave's height per wavelength at 32 cells per wavelength, falling as dx^3:
     tests/convergence/test_bous_wave_damping.py);
     ``weno5`` (:func:`weno5_faces`), fifth-order WENO-Z (Borges et al. 2008; Jiang & Shu 1996 stencils) from the
-    five cells f-3 .. f+1 (q_L) and f-2 .. f+2 (q_R); its dissipation falls as dx^5;
+    five cells f-3 .. f+1 (q_L) and f-2 .. f+2 (q_R); its dissipation falls as dx^5 (with wet_dry,
+    :func:`weno5_faces_wd`: MUSCL at faces next to a dry cell);
     HLL (Harten, Lax & van Leer 1983, Davis speeds s_L = min(u_L-c_L, u_R-c_R), s_R = max(u_L+c_L, u_R+c_R)):
     F = (s_R F_L - s_L F_R + s_L s_R (U_R - U_L)) / (s_R - s_L),  U = (eta, H u);
     M_d at faces with u_xx|_f = (u_{f+1} - u_f - u_{f-1} + u_{f-2}) / (2 dx^2) (same for h u).
@@ -84,7 +85,33 @@ def weno5_faces(q, qL, qR):
         qR[f] = _weno5z(q[f + 2], q[f + 1], q[f], q[f - 1], q[f - 2])
 
 
+@njit(cache=True)
+def muscl_faces_wd(q, H, eps, qL, qR):
+    """:func:`muscl_faces` in the signature of the wet-dry reconstructions (H, eps unused)."""
+    muscl_faces(q, qL, qR)
+
+
+@njit(cache=True)
+def weno5_faces_wd(q, H, eps, qL, qR):
+    """:func:`weno5_faces` where the six cells f-3 .. f+2 around face f are all wet (H > eps), MUSCL (van Leer)
+    where one is dry: at the shoreline the hydrostatic reconstruction (kernels/wetdry.py) needs the TVD states."""
+    n = q.shape[0]
+    for f in range(NG, n - NG + 1):
+        wet = True
+        for k in range(f - 3, f + 3):
+            if H[k] <= eps:
+                wet = False
+                break
+        if wet:
+            qL[f] = _weno5z(q[f - 3], q[f - 2], q[f - 1], q[f], q[f + 1])
+            qR[f] = _weno5z(q[f + 2], q[f + 1], q[f], q[f - 1], q[f - 2])
+        else:
+            qL[f] = q[f - 1] + 0.5 * _vanleer(q[f - 1] - q[f - 2], q[f] - q[f - 1])
+            qR[f] = q[f] - 0.5 * _vanleer(q[f] - q[f - 1], q[f + 1] - q[f])
+
+
 RECONSTRUCTIONS = {"muscl": muscl_faces, "weno5": weno5_faces}
+RECONSTRUCTIONS_WD = {"muscl": muscl_faces_wd, "weno5": weno5_faces_wd}
 
 
 @njit(cache=True, inline="always")

@@ -1,7 +1,8 @@
 """Wetting and drying: hydrostatic reconstruction (Audusse, Bouchut, Bristeau, Klein & Perthame 2004,
 second order with the centred bed term) for the hydrostatic part, Nwogu dispersive terms masked near the shoreline.
 
-At face f (cells i = f-1 | j = f), MUSCL (van Leer) values of H, eta, u on both sides; bed from each side
+At face f (cells i = f-1 | j = f), the values of H, eta, u on both sides (``fv.muscl_faces_wd``, or
+``fv.weno5_faces_wd``: WENO5 where the six cells around the face are wet, MUSCL where one is dry); bed from each side
 b_L = eta_L - H_L, b_R = eta_R - H_R; b* = max(b_L, b_R); H*_L = max(0, eta_L - b*), H*_R = max(0, eta_R - b*);
 HLL flux F* of (H, Hu) with the states (H*, u). Cell update (b = -h, the bed elevation):
 
@@ -11,32 +12,28 @@ HLL flux F* of (H, Hu) with the states (H*, u). Cell update (b = -h, the bed ele
 
 which is exactly at rest for a lake (eta = const where wet, H = 0 where dry) and keeps H >= 0 for CFL <= 1/2.
 Velocities near H -> 0 are desingularised: u = 2 H P / (H^2 + max(H^2, eps^2)) (Kurganov & Petrova 2007).
-These kernels reconstruct their own MUSCL face states (with the depth), so a scene with wet_dry runs
-``reconstruction: muscl`` only; they read the NG = 3 ghost cells of ``fv`` like every kernel.
+The kernels read the NG = 3 ghost cells of ``fv`` like every kernel.
 """
 
 import numpy as np
 from numba import njit
 
 from .fnl import _fnl_second_pass, _md_face_fnl
-from .fv import NG, _md_face, _vanleer
+from .fv import NG, _md_face
 
 
 @njit(cache=True, inline="always")
-def _wd_face(eta, u, h, f, g):
-    """MUSCL (van Leer) states at face f between cells f-1 and f, hydrostatic reconstruction of the depths
-    (Audusse et al. 2004: H* = max(0, eta - max(b_L, b_R))) and the HLL mass/momentum fluxes.
+def _wd_face(eLa, eRa, uLa, uRa, HLa, HRa, f, g):
+    """States at face f between cells f-1 and f (eta, u and the depth H = h + eta, from a reconstruction kernel:
+    ``fv.muscl_faces_wd`` / ``fv.weno5_faces_wd``), hydrostatic reconstruction of the depths (Audusse et al.
+    2004: H* = max(0, eta - max(b_L, b_R))) and the HLL mass/momentum fluxes.
     Returns (mass flux, momentum flux, H_L, H_R, H*_L, H*_R, b_L, b_R)."""
-    i = f - 1
-    j = f
-    Hi = h[i] + eta[i]
-    Hj = h[j] + eta[j]
-    HL = Hi + 0.5 * _vanleer(Hi - (h[i - 1] + eta[i - 1]), Hj - Hi)
-    HR = Hj - 0.5 * _vanleer(Hj - Hi, (h[j + 1] + eta[j + 1]) - Hj)
-    eL = eta[i] + 0.5 * _vanleer(eta[i] - eta[i - 1], eta[j] - eta[i])
-    eR = eta[j] - 0.5 * _vanleer(eta[j] - eta[i], eta[j + 1] - eta[j])
-    uL = u[i] + 0.5 * _vanleer(u[i] - u[i - 1], u[j] - u[i])
-    uR = u[j] - 0.5 * _vanleer(u[j] - u[i], u[j + 1] - u[j])
+    HL = HLa[f]
+    HR = HRa[f]
+    eL = eLa[f]
+    eR = eRa[f]
+    uL = uLa[f]
+    uR = uRa[f]
     bL = eL - HL
     bR = eR - HR
     bs = max(bL, bR)
@@ -64,7 +61,7 @@ def _wd_face(eta, u, h, f, g):
 
 
 @njit(cache=True)
-def rhs_wd(eta, u, P, h, hf, zf, fmask, dx, g, wall_left, wall_right, eps, reta, rP):
+def rhs_wd(eta, u, P, h, hf, zf, fmask, eL, eR, uL, uR, HLa, HRa, dx, g, wall_left, wall_right, eps, reta, rP):
     n = eta.shape[0]
     f0 = NG
     f1 = n - NG
@@ -78,7 +75,7 @@ def rhs_wd(eta, u, P, h, hf, zf, fmask, dx, g, wall_left, wall_right, eps, reta,
     md_prev = 0.0
     for f in range(f0, f1 + 1):
         i = f - 1
-        fm, fp, HL, HR, HsL, HsR, bL, bR = _wd_face(eta, u, h, f, g)
+        fm, fp, HL, HR, HsL, HsR, bL, bR = _wd_face(eL, eR, uL, uR, HLa, HRa, f, g)
         md = _md_face(u, h, hf, zf, f, inv2dx2) * fmask[f]
         if (f == f0 and wall_left) or (f == f1 and wall_right):
             fm = 0.0
@@ -105,7 +102,8 @@ def rhs_wd(eta, u, P, h, hf, zf, fmask, dx, g, wall_left, wall_right, eps, reta,
 
 
 @njit(cache=True)
-def rhs_wd_fnl(eta, u, P, h, hf, za, zf, fmask, dx, g, wall_left, wall_right, eps, reta, rP, W, Q):
+def rhs_wd_fnl(eta, u, P, h, hf, za, zf, fmask, eL, eR, uL, uR, HLa, HRa, dx, g, wall_left, wall_right, eps,
+               reta, rP, W, Q):
     """``rhs_wd`` with the fully nonlinear dispersive terms of ``kernels.fnl`` (M_d of Shi et al. eq. 4, V2 and
     the eta_t term), all multiplied by the shoreline/breaking mask."""
     n = eta.shape[0]
@@ -121,7 +119,7 @@ def rhs_wd_fnl(eta, u, P, h, hf, za, zf, fmask, dx, g, wall_left, wall_right, ep
     md_prev = 0.0
     for f in range(f0, f1 + 1):
         i = f - 1
-        fm, fp, HL, HR, HsL, HsR, bL, bR = _wd_face(eta, u, h, f, g)
+        fm, fp, HL, HR, HsL, HsR, bL, bR = _wd_face(eL, eR, uL, uR, HLa, HRa, f, g)
         md = _md_face_fnl(eta, u, h, hf, zf, f, inv2dx2) * fmask[f]
         if (f == f0 and wall_left) or (f == f1 and wall_right):
             fm = 0.0

@@ -30,6 +30,36 @@ def faces(s):
     return out
 
 
+def wd_faces(eta, u, h, eps, name="muscl"):
+    """eta_L, eta_R, u_L, u_R, H_L, H_R for the wet-dry kernels."""
+    n = eta.shape[0]
+    out = [np.full(n + 1, np.nan) for _ in range(6)]
+    H = h + eta
+    rec = fv.RECONSTRUCTIONS_WD[name]
+    rec(eta, H, eps, out[0], out[1])
+    rec(u, H, eps, out[2], out[3])
+    rec(H, H, eps, out[4], out[5])
+    return out
+
+
+def test_weno5_wet_dry_falls_back_to_muscl_next_to_dry_cells():
+    rng = np.random.default_rng(3)
+    n = 40
+    q = rng.standard_normal(n)
+    H = np.full(n, 1.0)
+    H[20] = 0.0  # one dry cell
+    wL, wR, mL, mR, aL, aR = (np.zeros(n + 1) for _ in range(6))
+    fv.weno5_faces_wd(q, H, 1e-6, wL, wR)
+    fv.muscl_faces(q, mL, mR)
+    fv.weno5_faces(q, aL, aR)
+    f = np.arange(NG, n - NG + 1)
+    near = (f >= 20 - 2) & (f <= 20 + 3)  # faces whose six cells f-3 .. f+2 hold cell 20
+    np.testing.assert_array_equal(wL[f[near]], mL[f[near]])
+    np.testing.assert_array_equal(wR[f[near]], mR[f[near]])
+    np.testing.assert_array_equal(wL[f[~near]], aL[f[~near]])
+    np.testing.assert_array_equal(wR[f[~near]], aR[f[~near]])
+
+
 @pytest.mark.parametrize("name", ["muscl", "weno5"])
 def test_reconstructions_match_reference(state, name):
     q = state["eta"]
@@ -260,14 +290,15 @@ def test_wetdry_kernels_match_reference():
     zf = -0.531 * hf
     fmask = (rng.random(n + 1) > 0.3).astype(float)
     re, rp = np.zeros(n), np.zeros(n)
-    wetdry.rhs_wd(eta, u, P, h, hf, zf, fmask, 0.05, 9.81, 1, 1, 1e-4, re, rp)
+    wetdry.rhs_wd(eta, u, P, h, hf, zf, fmask, *wd_faces(eta, u, h, 1e-4), 0.05, 9.81, 1, 1, 1e-4, re, rp)
     er, pr = ref.rhs_wd(eta, u, P, h, hf, zf, fmask, 0.05, 9.81, 1, 1, 1e-4)
     np.testing.assert_allclose(re[NG:-NG], er, rtol=1e-12, atol=1e-13)
     np.testing.assert_allclose(rp[NG:-NG], pr, rtol=1e-12, atol=1e-13)
     za = -0.531 * h
     W, Q = np.zeros(n), np.zeros(n)
     re, rp = np.zeros(n), np.zeros(n)
-    wetdry.rhs_wd_fnl(eta, u, P, h, hf, za, zf, fmask, 0.05, 9.81, 1, 1, 1e-4, re, rp, W, Q)
+    wetdry.rhs_wd_fnl(eta, u, P, h, hf, za, zf, fmask, *wd_faces(eta, u, h, 1e-4), 0.05, 9.81, 1, 1, 1e-4, re, rp,
+                      W, Q)
     er, pr = ref.rhs_wd(eta, u, P, h, hf, zf, fmask, 0.05, 9.81, 1, 1, 1e-4, za=za)
     np.testing.assert_allclose(re[NG:-NG], er, rtol=1e-12, atol=1e-13)
     np.testing.assert_allclose(rp[NG:-NG], pr, rtol=1e-11, atol=1e-12)

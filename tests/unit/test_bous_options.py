@@ -39,8 +39,6 @@ def test_valid_minimal():
     (dict(bathymetry=None, bathymetry_file="does/not/exist.csv"), "bathymetry_file"),
     (dict(wavemaker={"type": "regular", "x_m": 5, "period_s": 2, "height_m": 0.01}, section_interval_s=0.5),
      "fewer than 20 samples"),
-    (dict(reconstruction="weno5", wet_dry={"min_depth_m": 0.001}),
-     "reconstruction: 'weno5' is not available with wet_dry"),
     (dict(reconstruction="weno3"), "Input should be 'muscl' or 'weno5'"),
 ])
 def test_bad_input_raises(kw, msg):

@@ -7,6 +7,10 @@ Case C (T = 1.01 s, H = 4.1 cm, partly breaking; no breaking model here) is repo
 non-regression guard at the measured level (median 0.30, worst 0.54 at dx = 0.02 m), not a target.
 The fully nonlinear equations are reported the same way (no better here: the weakly nonlinear Nwogu model
 scores best on case A).
+Converged (2026-12-24): the case's MUSCL at dx = 0.01 m scores 0.200 / 0.511 (median / worst) and WENO5 at 0.02 and
+0.01 m 0.196 / 0.521: the model's converged worst gauge (behind the bar: the released harmonics' dispersion)
+misses 0.50 by ~2-4 %; at the case's 0.02 m MUSCL's damping of those harmonics brings it to 0.484 (met).  WENO5 at
+0.04 m, half the cells, meets both at 0.196 / 0.468 (``test_case_a_weno5_at_twice_the_spacing``).
 """
 
 from pathlib import Path

@@ -38,6 +38,14 @@ Resolution (2026-12-24, ``flume-nest sweep cases/mase_kirby_1992.yaml --vary far
     dissipating too little in the inner surf zone (Hm0/h > 0.6).  At the case's dx = 0.02 m the numerical damping
     of the shoaling waves partly offsets it, which is why its RMS meets the target: the verdict at 0.02 m is not a
     converged one.  Not tuned here (Kennedy et al. 2000's own parameters are the defaults).
+WENO5 (``far_field.reconstruction: weno5``, 2026-12-24, aligned windows as above; the kappa = 1/3 MUSCL above
+damps as dx^3 like the default, WENO5 as dx^5: tests/convergence/test_bous_wave_damping.py): at dx = 0.02 m the
+converged picture without the 0.01 m grid, in 194 s: -0.1 % at 47 cm, -1.4 ... -2.0 % over the shoaling gauges,
+then +3.3 / +6.8 / +14.8 / +21.8 / +29.6 % at 12.5 / 10 / 7.5 / 5 / 2.5 cm with Kennedy breaking: RMS 0.122, worst
+0.296 (both missed: the breaking model's error, no longer offset); at dx = 0.04 m RMS 0.116, worst 0.324 (62 s).
+With Tonelli-Petti breaking (``-m long`` below) the best of the runs: the same offshore, +6.9 / +12.5 / +10.6 /
++10.2 % at 10 / 7.5 / 5 / 2.5 cm, RMS 0.064 (met), worst 0.125 at 7.5 cm (missed), 172 s.  The case keeps MUSCL and
+Kennedy (the harbour's breaking model); for a surf zone, WENO5 with Tonelli-Petti is the measured best.
 """
 
 from __future__ import annotations
@@ -61,14 +69,15 @@ T_SKIP = 40.0      # s of the model record left out: ramp and travel
 MAX_LAG = 5.0      # s
 TARGET = 0.10
 #: measured (module docstring), the regression guards' reference: (RMS over the 11 gauges, worst)
-MEASURED = {"kennedy": (0.086, 0.192), "tonelli_petti": (0.073, 0.110)}
+MEASURED = {"kennedy": (0.086, 0.192), "tonelli_petti": (0.073, 0.110), "tonelli_petti_weno5": (0.064, 0.125)}
 GUARD = 0.02
 
 
-def run(breaking: dict | None = None) -> list[dict]:
+def run(breaking: dict | None = None, **options) -> list[dict]:
     d = yaml.safe_load(CASE.read_text())["far_field"]
     if breaking is not None:
         d["breaking"] = breaking
+    d.update(options)
     d["wavemaker"]["eta_file"] = str(CASE.parent / d["wavemaker"]["eta_file"])
     d.pop("output_interval_s", None)
     with pytest.warns(UserWarning, match="beyond the nwogu validity"):  # the 2 Hz top of the band (case header)
@@ -86,7 +95,7 @@ def run(breaking: dict | None = None) -> list[dict]:
         rows.append({"gauge": g.name, "h_cm": int(g.name[1:]) / 10, "lag": lag, "corr": corr, "n": mw.size,
                      "hm0_lab": spectral_parameters(lw, DT).Hm0_m, "hm0": spectral_parameters(mw, DT).Hm0_m,
                      "shape_lab": V.wave_shape(lw), "shape": V.wave_shape(mw)})
-    print(f"\nMase-Kirby run 2, breaking {opt.breaking.type}: h[cm]  Hm0 lab  model [cm]  error   skewness lab model"
+    print(f"\nMase-Kirby run 2, breaking {opt.breaking.type} {options or ''}: h[cm]  Hm0 lab  model [cm]  error   skewness lab model"
           "   asymmetry lab model   lag [s]  correlation")
     for r in rows:
         print(f"  {r['h_cm']:5.1f}  {100 * r['hm0_lab']:6.2f} {100 * r['hm0']:6.2f}  {100 * (r['hm0'] / r['hm0_lab'] - 1):+6.1f} %"
@@ -153,3 +162,13 @@ def test_tonelli_petti_breaking_rms(tonelli_petti):
                                                              "11 % at h = 2.5 cm (module docstring)")
 def test_tonelli_petti_breaking_every_gauge(tonelli_petti):
     assert np.abs(errors(tonelli_petti)).max() <= TARGET
+
+
+@pytest.mark.long
+def test_tonelli_petti_weno5_rms():
+    """WENO5 face states with Tonelli-Petti breaking (module docstring): RMS within the target, at its measured
+    level; every gauge within 10 % is not met (worst +12.5 % at 7.5 cm)."""
+    rms, worst = _scores(run({"type": "tonelli_petti"}, reconstruction="weno5"))
+    assert rms <= TARGET
+    ref = MEASURED["tonelli_petti_weno5"]
+    assert rms <= ref[0] + GUARD and worst <= ref[1] + GUARD
