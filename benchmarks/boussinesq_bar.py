@@ -7,6 +7,7 @@ gauges and sections of the case recorded as in a normal run.
 Target (issue 3): >= 3 M cell-steps/s on 2 cores. FUNWAVE-TVD 3.x, serial: 0.36-0.43 M cell-steps/s per core.
 
 usage: python benchmarks/boussinesq_bar.py [--sim-s 40] [--equations nwogu|fully_nonlinear|nswe]
+                                         [--reconstruction muscl|weno5] [--dx DX]
 """
 
 import argparse
@@ -25,10 +26,15 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--sim-s", type=float, default=40.0)
     ap.add_argument("--equations", default="nwogu", choices=["nwogu", "fully_nonlinear", "nswe"])
+    ap.add_argument("--reconstruction", default="muscl", choices=["muscl", "weno5"])
+    ap.add_argument("--dx", type=float, default=None, help="cell size [m] (default the case's 0.02)")
     args = ap.parse_args()
     d = yaml.safe_load(CASE.read_text())["far_field"]
     d["duration_s"] = args.sim_s
     d["equations"] = args.equations
+    d["reconstruction"] = args.reconstruction
+    if args.dx:
+        d["dx_m"] = args.dx
     opt = FarField(**d)
     warm = BoussinesqModel.from_options(opt.model_copy(update={"duration_s": 0.1}))
     warm.run()
@@ -38,7 +44,7 @@ def main():
         m.step()
     wall = time.perf_counter() - t0
     n, s = m.grid.nx, m.step_count
-    print(f"cells={n} steps={s} sim_s={m.t:g} wall_s={wall:.3f} cell_steps_per_s={n * s / wall:.4g} "
+    print(f"reconstruction={args.reconstruction} cells={n} steps={s} sim_s={m.t:g} wall_s={wall:.3f} cell_steps_per_s={n * s / wall:.4g} "
           f"wall_s_per_sim_s={wall / m.t:.4g}")
 
 

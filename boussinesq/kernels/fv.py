@@ -29,7 +29,7 @@ same face depths as the flux, so still water (eta = const, u = 0) gives exactly 
 """
 
 import numpy as np
-from numba import njit
+from numba import njit, prange
 
 NG = 3
 
@@ -75,12 +75,12 @@ def _weno5z(a, b, c, d, e):
     return (a0 * q0 + a1 * q1 + a2 * q2) / (a0 + a1 + a2)
 
 
-@njit(cache=True)
+@njit(cache=True, parallel=True)
 def weno5_faces(q, qL, qR):
     """Face states q_L[f], q_R[f] at faces f = NG .. n-NG: fifth-order WENO-Z (module docstring, :func:`_weno5z`;
     q_R mirrors q_L: the cells f+1 .. f-3 read backwards)."""
     n = q.shape[0]
-    for f in range(NG, n - NG + 1):
+    for f in prange(NG, n - NG + 1):
         qL[f] = _weno5z(q[f - 3], q[f - 2], q[f - 1], q[f], q[f + 1])
         qR[f] = _weno5z(q[f + 2], q[f + 1], q[f], q[f - 1], q[f - 2])
 
@@ -91,12 +91,12 @@ def muscl_faces_wd(q, H, eps, qL, qR):
     muscl_faces(q, qL, qR)
 
 
-@njit(cache=True)
+@njit(cache=True, parallel=True)
 def weno5_faces_wd(q, H, eps, qL, qR):
     """:func:`weno5_faces` where the six cells f-3 .. f+2 around face f are all wet (H > eps), MUSCL (van Leer)
     where one is dry: at the shoreline the hydrostatic reconstruction (kernels/wetdry.py) needs the TVD states."""
     n = q.shape[0]
-    for f in range(NG, n - NG + 1):
+    for f in prange(NG, n - NG + 1):
         wet = True
         for k in range(f - 3, f + 3):
             if H[k] <= eps:
