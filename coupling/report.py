@@ -135,6 +135,63 @@ def overtopping_rate(time, cumulative, t_from: float, wave_period: float, n_boot
     return OvertoppingRate(q, float(lo), float(hi), n, n_ot, t_from, t_to, total, float(wave_period), per)
 
 
+def overtopping_events(time, cumulative, t_from: float, gap_s: float) -> list[tuple[float, float, float]]:
+    """The individual overtopping events of a cumulative counter over t >= t_from: (start, end, volume [m3/m]).
+
+    The counter's running maximum is what is split (new water only: a particle that crosses back and again counts
+    once, so spray dancing on the line does not join two waves' tongues; the events sum to the record's largest
+    volume, not to its net when water falls back).  An event is a run of samples in which that maximum rises, with
+    no quiet stretch longer than ``gap_s`` inside it (the report takes a quarter of the wave period: the tongue of
+    one wave over a wall lasts a fraction of a period).  The counter steps by one particle (d0^2 per unit width),
+    so events of a few particles are its resolution, not the flow's.  harbour_fine's 900 s (d0 = 0.15 m): 77
+    events at the crest over 87 waves, 0.95 s long at the median and 3.0 s at most, V_max 7.6 m3/m."""
+    t = np.asarray(time, dtype=float)
+    V = np.asarray(cumulative, dtype=float)
+    keep = t >= t_from
+    t, V = t[keep], np.maximum.accumulate(V[keep])  # new water only: a particle that crosses back and again
+    if t.size < 2:                                    # counts once
+        return []
+    moving = np.flatnonzero(np.diff(V) != 0.0)  # V rises between samples k and k+1
+    events = []
+    start = None
+    for a, b in zip(moving, list(moving[1:]) + [None]):
+        if start is None:
+            start = a
+        if b is None or t[b] - t[a + 1] > gap_s:
+            vol = float(V[a + 1] - V[start])
+            if vol > 0.0:
+                events.append((float(t[start]), float(t[a + 1]), vol))
+            start = None
+    return events
+
+
+def _event_lines(probes: xr.Dataset, rows: list, t_skip: float, wave_T: float) -> tuple[list[str], list[list]]:
+    """summary.md lines and events.csv rows of each counter's individual overtopping events."""
+    lines, table = [], []
+    for r in rows:
+        name = r["counter"]
+        ev = overtopping_events(probes["time"].values, probes[name].values, t_skip, 0.25 * wave_T)
+        table += [[name, a, b, v] for a, b, v in ev]
+        if not ev:
+            lines.append(f"- {name}: no overtopping event")
+            continue
+        vols = np.array([v for *_, v in ev])
+        longest = max(b - a for a, b, _ in ev)
+        if longest > wave_T:
+            lines.append(f"- {name}: the flow over this line is continuous (its longest event lasts {longest:.4g} s, "
+                         f"more than a wave period): {len(ev)} stretches of flow, not per-wave volumes")
+            continue
+        k = int(np.argmax(vols))
+        top = ", ".join(f"{1e3 * v:.4g}" for v in np.sort(vols)[::-1][:5])
+        lines.append(f"- {name}: {len(ev)} events over {r['rate'].n_waves} waves of {_fmt(wave_T)} s; the largest "
+                     f"V_max = {_fmt(vols[k], '.3g')} m³/m ({1e3 * vols[k]:.4g} l/m) at t = {ev[k][0]:.4g} … "
+                     f"{ev[k][1]:.4g} s, mean {_fmt(vols.mean(), '.3g')} m³/m; the five largest [l/m]: {top}")
+    if lines:
+        lines = ["", "Individual overtopping events (a change of the counted volume with no quiet stretch longer than "
+                 "a quarter wave period; each listed in events.csv):", ""] + lines
+    return lines, table
+
+
 def regular_wave_height(time, eta, period_s: float, t_from: float | None = None,
                         t_to: float | None = None) -> tuple[float, int]:
     """Height of a regular wave train: the mean over the whole periods in [t_from, t_to] of
@@ -878,6 +935,10 @@ def write_run_report(A: RunAnalysis) -> list[Path]:
         notes.append("- Goda 2009: h/H outside 0 … 6")
     if notes:
         lines += ["", *notes]
+    ev_lines, ev_table = _event_lines(A.probes, rows, t_skip, wave_T)
+    if ev_table:
+        _write_csv(rdir / "events.csv", ["counter", "t_start_s", "t_end_s", "volume_m3_m"], ev_table, written)
+    lines += ev_lines
     if A.forces:
         ftable = [[name, _quantity(st), *_force_cells(st), st["waves"]] for name, st in A.forces.items()]
         _write_csv(rdir / "forces.csv", ["probe", "quantity", "mean_N_m", "max_N_m", "t_max_s", "mean_wave_peak_N_m",

@@ -450,3 +450,43 @@ def test_report_water_budget_leaves_dry_samples_out(tmp_path):
     assert "| g1 | 2.0 | 2.0 | 2.0 | 2.0 (" in md and "% dry) |" in md
     assert ("Paddle (X_p, row at z = 0.3 m): -0.2 … +0.2 m in its room of -0.25 … +0.25 m; corrections clipped "
             "at the room in 7 of 900 steps.") in md
+
+
+def test_overtopping_events_split_the_record_by_wave():
+    """Three tongues of water, with one particle crossing back and forth between them (it must not join them) and a
+    tongue that falls partly back (its net still counts as new water once)."""
+    from coupling.report import overtopping_events
+
+    t = np.arange(0.0, 30.0, 0.05)
+    V = np.zeros_like(t)
+    for t0, vol in ((5.0, 0.3), (15.0, 0.9), (25.0, 0.6)):
+        V += vol * np.clip((t - t0) / 0.8, 0.0, 1.0)  # each tongue lasts 0.8 s
+    V = np.round(V / 0.01) * 0.01  # a counter of 0.01 m3/m particles
+    wiggle = (t > 8.0) & (t < 13.0) & (np.arange(t.size) % 10 < 5)
+    V = V + 0.01 * wiggle  # a particle dancing on the line between the first two waves
+    V[(t > 15.9) & (t < 17.0)] -= 0.05  # water falling back after the second tongue
+    ev = overtopping_events(t, V, 2.0, gap_s=2.5)
+    # the dancing particle is new water once (it came within the gap of the first tongue, so it joins that event)
+    # and does not chain the first two waves into one, as the raw counter's changes would (8 ... 13 ... 15 s)
+    assert [round(v, 6) for *_, v in ev] == [0.31, 0.89, 0.6]
+    assert sum(v for *_, v in ev) == pytest.approx(V.max())
+    assert ev[1][0] >= 15.0 and all(b - a < 4.0 for a, b, _ in ev)
+    assert overtopping_events(t, V, 29.0, 2.5) == []
+
+
+def test_report_lists_the_events_and_flags_a_continuous_flow(tmp_path):
+    _write_run(tmp_path, np.full(37, 1e-4))
+    f = tmp_path / "probes.nc"
+    with xr.open_dataset(f) as ds:
+        ds = ds.load()
+    ds["drain"] = ("time", 1e-3 * ds.time.values, dict(units="m3 m-1", long_name="cumulative overtopping volume",
+                                                        crest_z_m=CREST))  # a steady flow
+    ds.to_netcdf(f, mode="w")
+    make_report(tmp_path, skip_s=20.0)
+    md = (tmp_path / "report" / "summary.md").read_text()
+    assert "- crest: " in md and " events over " in md and "V_max = 0.0001 m³/m (0.1 l/m)" in md
+    assert "- drain: the flow over this line is continuous" in md
+    rows = list(csv.DictReader(open(tmp_path / "report" / "events.csv")))
+    assert {r["counter"] for r in rows} == {"crest", "drain"}
+    crest = [float(r["volume_m3_m"]) for r in rows if r["counter"] == "crest"]
+    assert crest and all(v == pytest.approx(1e-4) for v in crest)
