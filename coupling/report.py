@@ -192,6 +192,30 @@ def _event_lines(probes: xr.Dataset, rows: list, t_skip: float, wave_T: float) -
     return lines, table
 
 
+def _pooled_event_lines(analyses: list) -> list[str]:
+    """The members' individual overtopping events (:func:`overtopping_events`) pooled per counter: their number over
+    the members' waves, the largest V_max and the member it came from."""
+    lines = []
+    for k, r0 in enumerate(analyses[0].rows):
+        name, events, waves, longest = r0["counter"], [], 0, 0.0
+        for a in analyses:
+            r = a.rows[k]
+            ev = overtopping_events(a.probes["time"].values, a.probes[name].values, a.t_skip, 0.25 * a.wave_T)
+            events += [(a.out_dir.name, v) for *_, v in ev]
+            waves += r["rate"].n_waves
+            longest = max([longest] + [(b - t0) / a.wave_T for t0, b, _ in ev])
+        if not events:
+            lines.append(f"- {name}: no overtopping event")
+        elif longest > 1.0:
+            lines.append(f"- {name}: continuous flow over the line (an event longer than a wave period), not split")
+        else:
+            member, vmax = max(events, key=lambda e: e[1])
+            vols = np.array([v for _, v in events])
+            lines.append(f"- {name}: {len(events)} events over {waves} waves; V_max = {_fmt(vmax, '.3g')} m³/m "
+                         f"({1e3 * vmax:.4g} l/m, {member}), mean {_fmt(vols.mean(), '.3g')} m³/m")
+    return ["", "Individual overtopping events, members pooled (each member's events.csv):", ""] + lines if lines else []
+
+
 def regular_wave_height(time, eta, period_s: float, t_from: float | None = None,
                         t_to: float | None = None) -> tuple[float, int]:
     """Height of a regular wave train: the mean over the whole periods in [t_from, t_to] of
@@ -1188,6 +1212,7 @@ def make_sweep_report(sweep_dir: str | Path, **kw) -> list[Path]:
                               "Wall forces per unit width, members pooled (wall_force probes over each member's q "
                               "window; Goda at the pooled H and T):")
         lines += _goda_lines(forces)
+    lines += _pooled_event_lines(analyses)
     hdr_ac, rows_ac = accuracy_cost_rows(analyses, sweep_varied(sweep_dir))
     _write_csv(rdir / "accuracy_cost.csv", hdr_ac, rows_ac, written)
     lines += ["", "Accuracy against cost, per member (near field; accuracy_cost.csv):", "",

@@ -109,6 +109,11 @@ def test_sweep_report_and_cli(tmp_path, capsys):
         assert str(tmp_path / f) in out and (tmp_path / f).stat().st_size > 0
     md = (tmp_path / "report" / "summary.md").read_text()
     assert "2 members pooled" in md and "m002: bad input (stroke too long)" in md
+    # the members' events pooled: m000 overtops every third wave with 2e-4, m001 every second with 1e-4
+    n0, n1 = len(range(0, 37, 3)), len(range(0, 37, 2))
+    ev = [ln for ln in md.splitlines() if ln.startswith("- crest: ") and "V_max" in ln]
+    assert len(ev) == 1 and "V_max = 0.0002 m³/m (0.2 l/m, m000)" in ev[0]
+    assert int(ev[0].split(": ")[1].split(" events")[0]) <= n0 + n1
     rows = list(csv.DictReader(open(tmp_path / "report" / "summary.csv")))
     assert [r["member"] for r in rows] == ["pooled", "m000", "m001"]
     assert int(rows[0]["waves"]) == int(rows[1]["waves"]) + int(rows[2]["waves"])
