@@ -245,6 +245,25 @@ class FarField(_Strict):
             return [1.0 / w.f_min_hz, 1.0 / w.f_max_hz]
         return []
 
+    def damping_estimate(self, period_s: float, x_to: float) -> float:
+        """Share of a linear wave's height the scheme's numerical damping takes between the wavemaker and x_to:
+        1 - exp(-int loss(N(x)) / L(x) dx), N = L / dx cells per local wavelength L(x) (the model's dispersion at
+        the local depth), with the loss per wavelength measured by tests/convergence/test_bous_wave_damping.py:
+        MUSCL 0.094 (16/N)^3, WENO5 0.0017 (16/N)^4 (fits of the 16 / 32 / 64-cell and 8 / 16 / 32-cell values)."""
+        w = self.wavemaker
+        if w is None or not hasattr(w, "x_m"):
+            return 0.0
+        x0, x1 = sorted((float(w.x_m), float(x_to)))
+        n = max(int(np.ceil((x1 - x0) / self.dx_m)), 1)
+        xs = np.linspace(x0, x1, n + 1)
+        xm = 0.5 * (xs[1:] + xs[:-1])
+        h = np.maximum(self.depth_at(xm), 1e-6)
+        L = 2.0 * np.pi / dispersion.k_model_array(2.0 * np.pi / period_s, h, self.equations)
+        N = L / self.dx_m
+        per_L = 0.094 * (16.0 / N) ** 3 if self.reconstruction == "muscl" else 0.0017 * (16.0 / N) ** 4
+        rate = -np.log1p(-np.minimum(per_L, 0.999)) / L  # per metre
+        return float(1.0 - np.exp(-np.sum(rate * np.diff(xs))))
+
     def sponge_extent(self, side: str) -> float:
         """Width [m] of the sponge on 'left'/'right' (0 if none)."""
         sp = getattr(self.sponges, side) if self.sponges is not None else None

@@ -88,16 +88,18 @@ def cmd_schema(args: argparse.Namespace) -> int:
 
 
 def _scene_notes(scene) -> list[str]:
-    """The near field's box faces off the particle lattice (mps.geometry.lattice_notes) and a paddle room longer
-    than the flat bed in front of the paddle (mps.wavemaker.scene_flat_room), for validate and run."""
+    """The far field's expected numerical damping (:func:`_far_field_notes`), the near field's box faces off the
+    particle lattice (mps.geometry.lattice_notes) and a paddle room longer than the flat bed in front of the paddle
+    (mps.wavemaker.scene_flat_room), for validate and run."""
     from mps.geometry import lattice_notes
     from mps.options import NearField
     from mps.wavemaker import scene_flat_room
 
+    notes = _far_field_notes(getattr(scene, "far_field", None))
     nf = getattr(scene, "near_field", None)
     if not isinstance(nf, NearField):
-        return []
-    notes = lattice_notes(nf)
+        return notes
+    notes += lattice_notes(nf)
     if nf.wavemaker is not None:
         flat = scene_flat_room(nf)
         if nf.wavemaker.max_forward_m > flat:
@@ -105,6 +107,29 @@ def _scene_notes(scene) -> list[str]:
                          f"flat bed in front of the paddle ({flat:.4g} m): the paddle goes no further forward (a "
                          f"nest's stroke beyond it is refused, absorption and make-up stop there)")
     return notes
+
+
+#: a far-field note when the scheme's damping estimate between the wavemaker and the farthest section or gauge
+#: exceeds this share of the height (boussinesq.options.FarField.damping_estimate)
+DAMPING_NOTE = 0.02
+
+
+def _far_field_notes(far) -> list[str]:
+    """The numerical damping the far field's scheme will take from its waves on the way to the farthest section or
+    gauge, when it exceeds DAMPING_NOTE at one of the wavemaker's periods (peak and shortest)."""
+    if far is None or not hasattr(far, "damping_estimate") or getattr(far.wavemaker, "x_m", None) is None:
+        return []
+    points = [(p.name, p.x_m) for p in list(far.sections) + list(far.gauges)]
+    if not points:
+        return []
+    name, x = max(points, key=lambda p: abs(p[1] - far.wavemaker.x_m))
+    est = [(T, far.damping_estimate(T, x)) for T in far.periods()]
+    if not est or max(e for _, e in est) <= DAMPING_NOTE:
+        return []
+    parts = ", ".join(f"{100 * e:.2g} % at T = {T:.3g} s" for T, e in est)
+    return [f"far_field: the scheme's numerical damping ({far.reconstruction}, dx = {far.dx_m:g} m) takes about {parts} "
+            f"of the wave height between the wavemaker and '{name}' (x = {x:g} m); a finer dx_m or reconstruction: "
+            f"weno5 (~1/50 of it) reduces it (README \"The far field\")"]
 
 
 def _check_out_dir(out: Path, force: bool) -> str | None:

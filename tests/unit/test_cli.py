@@ -297,3 +297,24 @@ def test_schema_checks_the_shipped_cases_and_catches_a_typo(tmp_path, capsys):
     capsys.readouterr()
     assert main(["schema"]) == 0
     assert json.loads(capsys.readouterr().out) == schema
+
+
+def test_validate_notes_the_far_fields_numerical_damping(tmp_path, capsys):
+    """A far field at ~12 cells per wavelength: validate says how much of the height the scheme will take on the way
+    to the gauge (boussinesq.options.FarField.damping_estimate); with weno5, or resolved, it says nothing."""
+    from boussinesq.options import FarField
+
+    far = dict(duration_s=20.0, x_min_m=0.0, x_max_m=40.0, dx_m=0.25, bathymetry=[[0.0, 1.0], [40.0, 1.0]],
+               wavemaker=dict(type="regular", x_m=5.0, period_s=2.0, height_m=0.05),
+               sponges=dict(left=dict(width_m=4.0), right=dict(width_m=6.0)), gauges=[dict(name="far", x_m=30.0)])
+    est = FarField(**far).damping_estimate(2.0, 30.0)
+    # T = 2 s in 1 m: L ~ 5.4 m, ~22 cells; MUSCL ~3.9 % per wavelength (0.094 (16/22)^3) over ~4.6 wavelengths
+    assert 0.12 < est < 0.25
+    for rec, dx, noted in (("muscl", 0.25, True), ("weno5", 0.25, False), ("muscl", 0.05, False)):
+        p = tmp_path / f"{rec}{dx}.yaml"
+        p.write_text(yaml.safe_dump(dict(name="far", far_field=dict(far, reconstruction=rec, dx_m=dx))))
+        assert main(["validate", str(p)]) == 0
+        out = capsys.readouterr().out
+        assert ("note: far_field: the scheme's numerical damping" in out) == noted, (rec, dx, out)
+        if noted:
+            assert f"about {100 * est:.2g} % at T = 2 s of the wave height between the wavemaker and 'far'" in out
