@@ -261,9 +261,11 @@ class BoussinesqModel:
         self.reconstruct = fv.RECONSTRUCTIONS[opt.reconstruction]
         self._faces = [np.zeros(n + 1) for _ in range(4)]  # eta_L eta_R u_L u_R
         if self.wd is not None:  # with the depth H = h + eta, and MUSCL next to dry cells
-            self.reconstruct_wd = fv.RECONSTRUCTIONS_WD[opt.reconstruction]
             self._faces_H = [np.zeros(n + 1) for _ in range(2)]
             self._H = np.zeros(n)
+            self._wet = np.zeros(n + 1, np.uint8)
+            self.reconstruct_wd = (self._reconstruct_wd_weno5 if opt.reconstruction == "weno5"
+                                   else self._reconstruct_wd_muscl)
         self.wall_l = 0 if gr.periodic else 1
         self.wall_r = 0 if gr.periodic else 1
         self.terms = []
@@ -403,9 +405,7 @@ class BoussinesqModel:
         else:
             H, (HL, HR), eps = self._H, self._faces_H, self.wd.min_depth_m
             np.add(gr.h, eta, out=H)
-            self.reconstruct_wd(H, H, eps, HL, HR)
-            self.reconstruct_wd(eta, H, eps, eL, eR)
-            self.reconstruct_wd(self.u, H, eps, uL, uR)
+            self.reconstruct_wd(H, eps, ((H, HL, HR), (eta, eL, eR), (self.u, uL, uR)))
         if self.wd is not None and self.fnl:
             wetdry.rhs_wd_fnl(eta, self.u, P, gr.h, gr.hf, gr.za, gr.zf, self.fmask, eL, eR, uL, uR, HL, HR, gr.dx,
                               self.g, self.wall_l, self.wall_r, eps, re, rp, self._W, self._Q)
@@ -425,6 +425,17 @@ class BoussinesqModel:
             fv.rhs_nswe(eta, self.u, gr.h, gr.hf, eL, eR, uL, uR, gr.dx, self.g, self.wall_l, self.wall_r, re, rp)
         for term in self.terms:
             term(t, eta, self.u, P, re, rp)
+
+    def _reconstruct_wd_muscl(self, H, eps, fields) -> None:
+        """Face states of (q, q_L, q_R) in ``fields`` for the wet-dry kernels, by MUSCL."""
+        for q, qL, qR in fields:
+            fv.muscl_faces(q, qL, qR)
+
+    def _reconstruct_wd_weno5(self, H, eps, fields) -> None:
+        """... by WENO5, with MUSCL at the faces next to a dry cell (the wet faces found once for the three)."""
+        fv.wet_faces(H, eps, self._wet)
+        for q, qL, qR in fields:
+            fv.weno5_faces_wd(q, self._wet, qL, qR)
 
     def stable_dt(self) -> float:
         if self.opt.fixed_dt_s is not None:

@@ -20,7 +20,7 @@ reconstruction kernel fills first (``far_field.reconstruction``, chosen when the
     tests/convergence/test_bous_wave_damping.py);
     ``weno5`` (:func:`weno5_faces`), fifth-order WENO-Z (Borges et al. 2008; Jiang & Shu 1996 stencils) from the
     five cells f-3 .. f+1 (q_L) and f-2 .. f+2 (q_R); its dissipation falls as dx^5 (with wet_dry,
-    :func:`weno5_faces_wd`: MUSCL at faces next to a dry cell);
+    :func:`weno5_faces_wd`: MUSCL at the faces :func:`wet_faces` finds next to a dry cell);
     HLL (Harten, Lax & van Leer 1983, Davis speeds s_L = min(u_L-c_L, u_R-c_R), s_R = max(u_L+c_L, u_R+c_R)):
     F = (s_R F_L - s_L F_R + s_L s_R (U_R - U_L)) / (s_R - s_L),  U = (eta, H u);
     M_d at faces with u_xx|_f = (u_{f+1} - u_f - u_{f-1} + u_{f-2}) / (2 dx^2) (same for h u).
@@ -41,13 +41,19 @@ def _vanleer(a, b):
     return 0.0
 
 
+@njit(cache=True, inline="always")
+def _muscl_pair(q, f):
+    """(q_L, q_R) at face f: MUSCL with the van Leer limiter (module docstring)."""
+    return (q[f - 1] + 0.5 * _vanleer(q[f - 1] - q[f - 2], q[f] - q[f - 1]),
+            q[f] - 0.5 * _vanleer(q[f] - q[f - 1], q[f + 1] - q[f]))
+
+
 @njit(cache=True)
 def muscl_faces(q, qL, qR):
     """Face states q_L[f], q_R[f] at faces f = NG .. n-NG: MUSCL with the van Leer limiter (module docstring)."""
     n = q.shape[0]
     for f in range(NG, n - NG + 1):
-        qL[f] = q[f - 1] + 0.5 * _vanleer(q[f - 1] - q[f - 2], q[f] - q[f - 1])
-        qR[f] = q[f] - 0.5 * _vanleer(q[f] - q[f - 1], q[f + 1] - q[f])
+        qL[f], qR[f] = _muscl_pair(q, f)
 
 
 WENO_EPS = 1e-40  # keeps the weights finite on a flat field; far below any beta of a resolved wave
@@ -75,43 +81,46 @@ def _weno5z(a, b, c, d, e):
     return (a0 * q0 + a1 * q1 + a2 * q2) / (a0 + a1 + a2)
 
 
+@njit(cache=True, inline="always")
+def _weno5_pair(q, f):
+    """(q_L, q_R) at face f by :func:`_weno5z`; q_R mirrors q_L (the cells f+2 .. f-2 read backwards)."""
+    return (_weno5z(q[f - 3], q[f - 2], q[f - 1], q[f], q[f + 1]),
+            _weno5z(q[f + 2], q[f + 1], q[f], q[f - 1], q[f - 2]))
+
+
 @njit(cache=True, parallel=True)
 def weno5_faces(q, qL, qR):
-    """Face states q_L[f], q_R[f] at faces f = NG .. n-NG: fifth-order WENO-Z (module docstring, :func:`_weno5z`;
-    q_R mirrors q_L: the cells f+1 .. f-3 read backwards)."""
+    """Face states q_L[f], q_R[f] at faces f = NG .. n-NG: fifth-order WENO-Z (module docstring)."""
     n = q.shape[0]
     for f in prange(NG, n - NG + 1):
-        qL[f] = _weno5z(q[f - 3], q[f - 2], q[f - 1], q[f], q[f + 1])
-        qR[f] = _weno5z(q[f + 2], q[f + 1], q[f], q[f - 1], q[f - 2])
+        qL[f], qR[f] = _weno5_pair(q, f)
 
 
 @njit(cache=True)
-def muscl_faces_wd(q, H, eps, qL, qR):
-    """:func:`muscl_faces` in the signature of the wet-dry reconstructions (H, eps unused)."""
-    muscl_faces(q, qL, qR)
+def wet_faces(H, eps, wet):
+    """wet[f] = 1 where the six cells f-3 .. f+2 around face f are all wet (H > eps), else 0 (faces NG .. n-NG)."""
+    n = H.shape[0]
+    for f in range(NG, n - NG + 1):
+        wet[f] = 1
+        for k in range(f - 3, f + 3):
+            if H[k] <= eps:
+                wet[f] = 0
+                break
 
 
 @njit(cache=True, parallel=True)
-def weno5_faces_wd(q, H, eps, qL, qR):
-    """:func:`weno5_faces` where the six cells f-3 .. f+2 around face f are all wet (H > eps), MUSCL (van Leer)
-    where one is dry: at the shoreline the hydrostatic reconstruction (kernels/wetdry.py) needs the TVD states."""
+def weno5_faces_wd(q, wet, qL, qR):
+    """:func:`weno5_faces` at the faces that :func:`wet_faces` marked wet, MUSCL (van Leer) at the others: at the
+    shoreline the hydrostatic reconstruction (kernels/wetdry.py) needs the TVD states."""
     n = q.shape[0]
     for f in prange(NG, n - NG + 1):
-        wet = True
-        for k in range(f - 3, f + 3):
-            if H[k] <= eps:
-                wet = False
-                break
-        if wet:
-            qL[f] = _weno5z(q[f - 3], q[f - 2], q[f - 1], q[f], q[f + 1])
-            qR[f] = _weno5z(q[f + 2], q[f + 1], q[f], q[f - 1], q[f - 2])
+        if wet[f]:
+            qL[f], qR[f] = _weno5_pair(q, f)
         else:
-            qL[f] = q[f - 1] + 0.5 * _vanleer(q[f - 1] - q[f - 2], q[f] - q[f - 1])
-            qR[f] = q[f] - 0.5 * _vanleer(q[f] - q[f - 1], q[f + 1] - q[f])
+            qL[f], qR[f] = _muscl_pair(q, f)
 
 
 RECONSTRUCTIONS = {"muscl": muscl_faces, "weno5": weno5_faces}
-RECONSTRUCTIONS_WD = {"muscl": muscl_faces_wd, "weno5": weno5_faces_wd}
 
 
 @njit(cache=True, inline="always")

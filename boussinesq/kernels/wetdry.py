@@ -1,7 +1,7 @@
 """Wetting and drying: hydrostatic reconstruction (Audusse, Bouchut, Bristeau, Klein & Perthame 2004,
 second order with the centred bed term) for the hydrostatic part, Nwogu dispersive terms masked near the shoreline.
 
-At face f (cells i = f-1 | j = f), the values of H, eta, u on both sides (``fv.muscl_faces_wd``, or
+At face f (cells i = f-1 | j = f), the values of H, eta, u on both sides (``fv.muscl_faces``, or
 ``fv.weno5_faces_wd``: WENO5 where the six cells around the face are wet, MUSCL where one is dry); bed from each side
 b_L = eta_L - H_L, b_R = eta_R - H_R; b* = max(b_L, b_R); H*_L = max(0, eta_L - b*), H*_R = max(0, eta_R - b*);
 HLL flux F* of (H, Hu) with the states (H*, u). Cell update (b = -h, the bed elevation):
@@ -25,7 +25,7 @@ from .fv import NG, _md_face
 @njit(cache=True, inline="always")
 def _wd_face(eLa, eRa, uLa, uRa, HLa, HRa, f, g):
     """States at face f between cells f-1 and f (eta, u and the depth H = h + eta, from a reconstruction kernel:
-    ``fv.muscl_faces_wd`` / ``fv.weno5_faces_wd``), hydrostatic reconstruction of the depths (Audusse et al.
+    ``fv.muscl_faces`` / ``fv.weno5_faces_wd``), hydrostatic reconstruction of the depths (Audusse et al.
     2004: H* = max(0, eta - max(b_L, b_R))) and the HLL mass/momentum fluxes.
     Returns (mass flux, momentum flux, H_L, H_R, H*_L, H*_R, b_L, b_R)."""
     HL = HLa[f]

@@ -30,15 +30,12 @@ def faces(s):
     return out
 
 
-def wd_faces(eta, u, h, eps, name="muscl"):
-    """eta_L, eta_R, u_L, u_R, H_L, H_R for the wet-dry kernels."""
+def wd_faces(eta, u, h, eps):
+    """eta_L, eta_R, u_L, u_R, H_L, H_R for the wet-dry kernels (MUSCL)."""
     n = eta.shape[0]
     out = [np.full(n + 1, np.nan) for _ in range(6)]
-    H = h + eta
-    rec = fv.RECONSTRUCTIONS_WD[name]
-    rec(eta, H, eps, out[0], out[1])
-    rec(u, H, eps, out[2], out[3])
-    rec(H, H, eps, out[4], out[5])
+    for k, q in enumerate((eta, u, h + eta)):
+        fv.muscl_faces(q, out[2 * k], out[2 * k + 1])
     return out
 
 
@@ -49,7 +46,9 @@ def test_weno5_wet_dry_falls_back_to_muscl_next_to_dry_cells():
     H = np.full(n, 1.0)
     H[20] = 0.0  # one dry cell
     wL, wR, mL, mR, aL, aR = (np.zeros(n + 1) for _ in range(6))
-    fv.weno5_faces_wd(q, H, 1e-6, wL, wR)
+    wet = np.zeros(n + 1, np.uint8)
+    fv.wet_faces(H, 1e-6, wet)
+    fv.weno5_faces_wd(q, wet, wL, wR)
     fv.muscl_faces(q, mL, mR)
     fv.weno5_faces(q, aL, aR)
     f = np.arange(NG, n - NG + 1)
