@@ -165,25 +165,33 @@ def overtopping_events(time, cumulative, t_from: float, gap_s: float) -> list[tu
     return events
 
 
-def _event_lines(probes: xr.Dataset, rows: list, t_skip: float, wave_T: float) -> tuple[list[str], list[list]]:
-    """summary.md lines and events.csv rows of each counter's individual overtopping events."""
+#: quiet stretch that separates two overtopping events, in wave periods (overtopping_events)
+EVENT_GAP = 0.25
+
+
+def _continuous(events: list, wave_T: float) -> bool:
+    """An "event" longer than a wave period: the flow over the line does not come wave by wave."""
+    return any(b - a > wave_T for a, b, _ in events)
+
+
+def _event_lines(A: RunAnalysis) -> tuple[list[str], list[list]]:
+    """summary.md lines and events.csv rows of each counter's individual overtopping events (A.events)."""
     lines, table = [], []
-    for r in rows:
-        name = r["counter"]
-        ev = overtopping_events(probes["time"].values, probes[name].values, t_skip, 0.25 * wave_T)
+    for r in A.rows:
+        name, ev = r["counter"], A.events[r["counter"]]
         table += [[name, a, b, v] for a, b, v in ev]
         if not ev:
             lines.append(f"- {name}: no overtopping event")
             continue
-        vols = np.array([v for *_, v in ev])
-        longest = max(b - a for a, b, _ in ev)
-        if longest > wave_T:
-            lines.append(f"- {name}: the flow over this line is continuous (its longest event lasts {longest:.4g} s, "
-                         f"more than a wave period): {len(ev)} stretches of flow, not per-wave volumes")
+        if _continuous(ev, A.wave_T):
+            lines.append(f"- {name}: the flow over this line is continuous (its longest event lasts "
+                         f"{max(b - a for a, b, _ in ev):.4g} s, more than a wave period): {len(ev)} stretches of "
+                         f"flow, not per-wave volumes")
             continue
+        vols = np.array([v for *_, v in ev])
         k = int(np.argmax(vols))
         top = ", ".join(f"{1e3 * v:.4g}" for v in np.sort(vols)[::-1][:5])
-        lines.append(f"- {name}: {len(ev)} events over {r['rate'].n_waves} waves of {_fmt(wave_T)} s; the largest "
+        lines.append(f"- {name}: {len(ev)} events over {r['rate'].n_waves} waves of {_fmt(A.wave_T)} s; the largest "
                      f"V_max = {_fmt(vols[k], '.3g')} m³/m ({1e3 * vols[k]:.4g} l/m) at t = {ev[k][0]:.4g} … "
                      f"{ev[k][1]:.4g} s, mean {_fmt(vols.mean(), '.3g')} m³/m; the five largest [l/m]: {top}")
     if lines:
@@ -193,20 +201,16 @@ def _event_lines(probes: xr.Dataset, rows: list, t_skip: float, wave_T: float) -
 
 
 def _pooled_event_lines(analyses: list) -> list[str]:
-    """The members' individual overtopping events (:func:`overtopping_events`) pooled per counter: their number over
-    the members' waves, the largest V_max and the member it came from."""
+    """The members' individual overtopping events (their ``events``) pooled per counter: their number over the
+    members' waves, the largest V_max and the member it came from."""
     lines = []
     for k, r0 in enumerate(analyses[0].rows):
-        name, events, waves, longest = r0["counter"], [], 0, 0.0
-        for a in analyses:
-            r = a.rows[k]
-            ev = overtopping_events(a.probes["time"].values, a.probes[name].values, a.t_skip, 0.25 * a.wave_T)
-            events += [(a.out_dir.name, v) for *_, v in ev]
-            waves += r["rate"].n_waves
-            longest = max([longest] + [(b - t0) / a.wave_T for t0, b, _ in ev])
+        name = r0["counter"]
+        events = [(a.out_dir.name, v) for a in analyses for *_, v in a.events[name]]
+        waves = sum(a.rows[k]["rate"].n_waves for a in analyses)
         if not events:
             lines.append(f"- {name}: no overtopping event")
-        elif longest > 1.0:
+        elif any(_continuous(a.events[name], a.wave_T) for a in analyses):
             lines.append(f"- {name}: continuous flow over the line (an event longer than a wave period), not split")
         else:
             member, vmax = max(events, key=lambda e: e[1])
@@ -360,6 +364,7 @@ class RunAnalysis:
     rows: list  # per counter: dict(counter, rate: OvertoppingRate, Rc, eurotop, goda)
     forces: dict  # per wall_force probe: its wall_force_stats over [t_skip, t_end]
     cost: list = field(default_factory=list)  # run_cost of the far and near field
+    events: dict = field(default_factory=dict)  # per counter: its overtopping_events over the q window
 
 
 FORCE_UNITS = "N m-1"
@@ -738,8 +743,10 @@ def analyse_run(out_dir: str | Path, *, toe: str | None = None, freeboard_m: flo
                                       _is_regular(basis), moment=_is_moment(probes[v]))}
               for v in probes.data_vars if probes[v].attrs.get("units") in (FORCE_UNITS, MOMENT_UNITS)}
     cost = [c for c in (run_cost("far field", far_probes), run_cost("near field", probes)) if c is not None]
+    events = {r["counter"]: overtopping_events(t_nf, probes[r["counter"]].values, t_skip, EVENT_GAP * wave_T)
+              for r in rows}
     return RunAnalysis(out_dir, scene, probes, far_probes, gauges, t_nf, t_end, t0, toe_name, Hm0, Tm10, basis,
-                       H_used, T_used, h_how, t_how, h_toe, slope, t_skip, wave_T, rows, forces, cost)
+                       H_used, T_used, h_how, t_how, h_toe, slope, t_skip, wave_T, rows, forces, cost, events)
 
 
 def make_report(out_dir: str | Path, *, toe: str | None = None, freeboard_m: float | None = None,
@@ -959,7 +966,7 @@ def write_run_report(A: RunAnalysis) -> list[Path]:
         notes.append("- Goda 2009: h/H outside 0 … 6")
     if notes:
         lines += ["", *notes]
-    ev_lines, ev_table = _event_lines(A.probes, rows, t_skip, wave_T)
+    ev_lines, ev_table = _event_lines(A)
     if ev_table:
         _write_csv(rdir / "events.csv", ["counter", "t_start_s", "t_end_s", "volume_m3_m"], ev_table, written)
     lines += ev_lines
