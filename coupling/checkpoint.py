@@ -106,10 +106,10 @@ def load(out_dir: str | Path, scene_json: str) -> dict:
         key = first_difference(json.loads(state["scene_json"]), json.loads(scene_json))
         raise SceneError(f"{path}: written for another scene (first difference at '{key}'); resume with the "
                          f"scene that wrote it or start again with --force")
-    if state["source_hash"] != source_hash():
+    here = source_hash()
+    if state["source_hash"] != here:
         raise SceneError(f"{path}: written by other solver code (source hash {state['source_hash'][:12]}, "
-                         f"this install {source_hash()[:12]}); resume with the code that wrote it or start again "
-                         f"with --force")
+                         f"this install {here[:12]}); resume with the code that wrote it or start again with --force")
     return state
 
 

@@ -474,6 +474,8 @@ class NearField(_Strict):
             if p.name in names:
                 raise ValueError(f"probes[{k}].name '{p.name}' is used twice")
             names.add(p.name)
+            if p.kind == "paddle" and self.wavemaker is None:
+                raise ValueError(f"probes[{k}]: a paddle probe needs a wavemaker")
             for attr, lo, hi in (("x_m", d.x_min_m, d.x_max_m), ("z_m", d.z_min_m, d.z_max_m),
                                  ("z_min_m", d.z_min_m, d.z_max_m), ("z_max_m", d.z_min_m, d.z_max_m),
                                  ("about_z_m", d.z_min_m, d.z_max_m)):
@@ -489,9 +491,6 @@ class NearField(_Strict):
                     warnings.warn(f"near_field.probes[{k}] ({p.name}): x_m = {p.x_m:g} lies within the paddle's "
                                   f"reach ({lo:g} … {hi:g} m with the wavemaker's room); it reads dry whenever the "
                                   f"paddle stands over it (place it beyond x = {hi + d0:g} m)", stacklevel=2)
-        if wm is None and any(p.kind == "paddle" for p in self.probes):
-            k = next(k for k, p in enumerate(self.probes) if p.kind == "paddle")
-            raise ValueError(f"probes[{k}]: a paddle probe needs a wavemaker")
         if wm is not None and wm.volume_make_up is not None:
             kinds = {p.name: p.kind for p in self.probes}
             if kinds.get(wm.volume_make_up) != "overtopping":

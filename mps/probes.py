@@ -242,7 +242,7 @@ class Paddle:
         self.wm = wm
         zr = wm.row_z0 + model.d0 * np.arange(len(wm.row_layer))
         self.row = int((np.abs(zr - z) + 1e-6 * model.d0 * (zr > z)).argmin())  # a tie goes to the row below
-        self.attrs = {"z_m": float(wm.row_z0 + model.d0 * self.row), "room_back_m": -wm.room[0],
+        self.attrs = {"z_m": float(zr[self.row]), "room_back_m": -wm.room[0],
                       "room_forward_m": wm.room[1]}
         self.comment = ("stroke file X plus the run's corrections (absorption, volume make-up) at the paddle row "
                         f"at z = {self.attrs['z_m']:g} m; positive towards the water")
