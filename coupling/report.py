@@ -639,12 +639,15 @@ def analyse_run(out_dir: str | Path, *, toe: str | None = None, freeboard_m: flo
                 toe_depth_m: float | None = None, seabed_slope: float | None = None,
                 hm0_m: float | None = None, tm10_s: float | None = None,
                 skip_s: float | None = None, wave_height_m: float | None = None,
-                period_s: float | None = None, regular: bool | None = None) -> RunAnalysis:
+                period_s: float | None = None, regular: bool | None = None,
+                probes: xr.Dataset | None = None) -> RunAnalysis:
     """Incident waves at the toe, q per counter with its interval and the formulas' q for the run in
-    ``out_dir`` (the keyword arguments as in :func:`make_report`); nothing is written."""
+    ``out_dir`` (the keyword arguments as in :func:`make_report`; ``probes``: its probes.nc when the caller has
+    read it already); nothing is written."""
     _check_overrides(wave_height_m=wave_height_m, period_s=period_s, hm0_m=hm0_m, tm10_s=tm10_s)
     out_dir = Path(out_dir)
-    probes = _open(out_dir / "probes.nc")
+    if probes is None:
+        probes = _open(out_dir / "probes.nc")
     if probes is None:
         raise ValueError(f"{out_dir}: no near-field probes.nc (is this a flume-nest run directory?)")
     far_probes = _open(out_dir / "far_field" / "probes.nc")
@@ -771,7 +774,8 @@ def make_report(out_dir: str | Path, *, toe: str | None = None, freeboard_m: flo
         return rff.write_far_field_report(out_dir, probes, skip_s)
     return write_run_report(analyse_run(out_dir, toe=toe, freeboard_m=freeboard_m, toe_depth_m=toe_depth_m,
                                         seabed_slope=seabed_slope, hm0_m=hm0_m, tm10_s=tm10_s, skip_s=skip_s,
-                                        wave_height_m=wave_height_m, period_s=period_s, regular=regular))
+                                        wave_height_m=wave_height_m, period_s=period_s, regular=regular,
+                                        probes=probes))
 
 
 FORCE_DESIGN_COLUMNS = ["still_water_theory_N_m", "still_water_N_m", "max_minus_still_N_m", "mean_wave_peak_minus_still_N_m",
@@ -1154,8 +1158,8 @@ def make_sweep_report(sweep_dir: str | Path, **kw) -> list[Path]:
         return rff.write_far_field_sweep_report(sweep_dir, dirs, skipped, kw.get("skip_s"))
     written: list[Path] = []
     analyses = []
-    for d in dirs:
-        analyses.append(analyse_run(d, **kw))
+    for k, d in enumerate(dirs):
+        analyses.append(analyse_run(d, **kw, probes=first if k == 0 else None))
     pooled = pool(analyses)  # raises before anything is written if the members cannot be pooled
     for a in analyses:
         written += write_run_report(a)
