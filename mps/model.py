@@ -7,7 +7,8 @@ One step (seed eqs 2-13):
    re-sorted, removed or added: ``_list_holds``), and the interaction list of each r_e at r^k (the pairs within it
    with their weights, eq 15: what the pair kernels of one set of positions loop over;
    ``kernels/neighbours.interaction_list``);
-2. explicit stage (eqs 3-4): the explicit terms the scene asks for (gravity; viscosity eqs 17-18) give u*, and
+2. explicit stage (eqs 3-4): the explicit terms the scene asks for (gravity; viscosity eqs 17-18; the inertial
+   acceleration of a swaying tank, ``tank_motion``) give u*, and
    the particles move to r_k + theta dt u* (``numerics.pressure_stage_theta``: 1 is the seed's r*, the default
    0 keeps r_k); moving walls take their velocity at t + dt and stand theta of the way there;
 3. implicit stage: number density n at those positions (eq 16), free surface n < beta n0 (eq 19), PPE (eq 10,
@@ -83,6 +84,32 @@ class Gravity:
 
     def add(self, m: "MPSModel", ax, az):
         az[: m.n_active] -= self.g * (m.particles.kind[: m.n_active] == FLUID)
+
+
+class TankMotion:
+    """-X''(t), the inertial acceleration of the tank's frame when the tank sways as X(t) = a sin(w t + phi)
+    (``tank_motion``; the seed's equations of motion, eq 2, written in a translating frame).  Over the step from t
+    to t + dt it adds the exact change of the frame's velocity,
+
+        u_i* += -(X'(t + dt) - X'(t)),   X'(t) = a w cos(w t + phi),
+
+    to every fluid particle (walls stand still in the tank's frame)."""
+
+    def __init__(self, amplitude: float, period: float, phase_deg: float):
+        self.a, self.w, self.phi = amplitude, 2.0 * np.pi / period, np.deg2rad(phase_deg)
+
+    def velocity(self, t: float) -> float:
+        """X'(t) [m/s], the tank's velocity in the laboratory."""
+        return self.a * self.w * np.cos(self.w * t + self.phi)
+
+    def displacement(self, t: float) -> float:
+        """X(t) [m]."""
+        return self.a * np.sin(self.w * t + self.phi)
+
+    def add(self, m: "MPSModel", ax, az):
+        dt = m.dt_step
+        ax[: m.n_active] -= ((self.velocity(m.t + dt) - self.velocity(m.t)) / dt
+                             * (m.particles.kind[: m.n_active] == FLUID))
 
 
 class Viscosity:
@@ -233,6 +260,13 @@ class MPSModel:
         self.explicit_terms = [Gravity(opt.fluid.gravity_m_s2)]
         if opt.viscosity and self.nu > 0:
             self.explicit_terms.append(Viscosity(self.nu))
+        self.tank_motion = None
+        if opt.tank_motion is not None:
+            tm = opt.tank_motion
+            self.tank_motion = TankMotion(tm.amplitude_m, tm.period_s, tm.phase_deg)
+            self.explicit_terms.append(self.tank_motion)
+            # the water is at rest in the laboratory at t = 0: in the tank's frame it moves at -X'(0)
+            P.vx[P.kind == FLUID] -= self.tank_motion.velocity(0.0)
         ps = opt.pressure
         self.source = StandardSource(ps.relaxation) if ps.source == "standard" else MixedSource(ps.mixed_gamma)
         self.gradient = _GRADIENTS[ps.gradient]
@@ -287,6 +321,7 @@ class MPSModel:
         self.step_count = 0
         self.snapshot_interval = opt.snapshot_interval_s
         self.last_dt = 0.0
+        self.dt_step = 0.0  # dt of the step under way (explicit terms that change in time integrate over it)
         # extremes of the run, written to probes.nc's attributes: the fastest fluid particle at the start of a step
         # (what set dt) and the shortest step, each with its time
         self.max_speed, self.max_speed_t = 0.0, 0.0
@@ -452,6 +487,7 @@ class MPSModel:
         if dt < self.opt.numerics.dt_min_s:
             raise Diverged(f"near field: dt = {dt:.3e} s fell below dt_min_s = {self.opt.numerics.dt_min_s:g} "
                            f"at t = {self.t:.4f} s")
+        self.dt_step = dt
         c = _time.perf_counter()
         self._pairs_here()
         c1 = _time.perf_counter()

@@ -432,6 +432,17 @@ class Wavemaker(_Strict):
                                 "target elevation)")
 
 
+class TankMotion(_Strict):
+    """Forced horizontal (sway) motion of the whole tank, X(t) = amplitude_m sin(2 pi t / period_s + phase_deg):
+    the near field is computed in the tank's frame (walls, gauges, snapshots), where every fluid particle feels the
+    inertial acceleration -X''(t) (``mps.model.TankMotion``).  The water is at rest in the laboratory at t = 0, so in
+    the tank's frame it starts with the velocity -X'(0) (zero for phase_deg = 90, X = amplitude cos)."""
+
+    amplitude_m: float = Field(..., gt=0, description="sway amplitude [m]")
+    period_s: float = Field(..., gt=0, description="sway period [s]")
+    phase_deg: float = Field(0.0, description="phase of the sine at t = 0 [degrees]; 90 gives X = amplitude cos(wt)")
+
+
 class NearField(_Strict):
     duration_s: float = Field(..., gt=0)
     particle_spacing_m: float = Field(..., gt=0, description="d0, the lattice spacing [m]")
@@ -447,6 +458,7 @@ class NearField(_Strict):
     wall_guard: WallGuard | None = WallGuard()
     shifting: Shifting | None = Shifting()
     viscosity: bool = Field(True, description="build the viscous Laplacian term (seed eq 17)")
+    tank_motion: TankMotion | None = Field(None, description="forced sway of the tank (sloshing); off when absent")
     numerics: Numerics = Numerics()
     probes: list[Probe] = Field(default_factory=list)
     probe_interval_s: float = Field(0.005, gt=0)
