@@ -187,7 +187,7 @@ from mps.errors import Diverged
 from mps.kernels import explicit as kx
 from mps.kernels.gradient_corrected import gradient_corrected
 from mps.kernels.kinds import DUMMY, FLUID
-from mps.model import MPSModel
+from mps.model import COLLISION_PASSES, MPSModel
 from mps.options import NearField, Pressure, WallForceProbe
 from mps.probes import WallForce
 
@@ -265,8 +265,10 @@ class Instrumented(MPSModel):
         e2 = self.energy()
         c = self._collision
         if c is not None:
-            kx.collision(P.x, P.z, P.vx, P.vz, P.kind, self.ptr, self.nbr, c.distance_ratio * self.d0,
-                         c.restitution, dt)
+            for _ in range(COLLISION_PASSES):  # as the model does
+                if kx.collision(P.x, P.z, P.vx, P.vz, P.kind, self.ptr, self.nbr, c.distance_ratio * self.d0,
+                                c.restitution, dt) == 0:
+                    break
         e3 = self.energy()
         # symplectic Euler books -g^2 dt^2/2 per fluid particle to gravity and gives it back in the correction
         # (du = +g dt in still water): moved from one to the other so each column shows its own excess

@@ -69,6 +69,14 @@ DIM = 2
 # noise (103 / 135 against 120 / 123 ms per step, alternating).
 SKIN = 0.5
 
+# the particle collision is repeated while a pass changes a velocity, at most this many passes (2026-12-24).  One
+# pass had pushed a particle squeezed between two partners into the second one: in the shallow sloshing case at
+# d0 = 2.5 mm a pair 0.385 d0 apart and receding at 0.27 m/s left the pass 0.302 d0 apart and approaching at
+# 1.23 m/s; the next PPE gave the pair 17 kPa and kicked one at 13 m/s out of the tank
+# (tests/validation/test_mps_sloshing.py).  A second pass finds nothing where nothing was squeezed, so
+# such steps are the same bit for bit.
+COLLISION_PASSES = 4
+
 # dt <= this fraction of the period of the lattice's shortest surface wave (module doc)
 SURFACE_WAVE_FRACTION = 0.2
 CELL_REACH = 2  # background cells of r_list / CELL_REACH; the neighbour scan covers CELL_REACH cells each side
@@ -282,6 +290,7 @@ class MPSModel:
             h0 = float(fz.max() - fz.min()) + d0 if fz.size else d0
             self.p_floor = -ps.tension_floor * self.rho * opt.fluid.gravity_m_s2 * h0
         self.tension_floor_hits = 0
+        self.collision_repasses = 0  # collision passes after a step's first that changed a velocity (probes.nc)
         self.collision = opt.collision
         self.wall_guard = opt.wall_guard
         self.wall_guard_hits = 0  # fluid particles the wall guard turned back (kernels/wall_guard.py)
@@ -578,8 +587,13 @@ class MPSModel:
                          self.shifting.max_shift_ratio * self.d0)
             self.max_shift = max(self.max_shift, s)
         if self.collision is not None:
-            kx.collision(P.x, P.z, P.vx, P.vz, P.kind, self.ptr, self.nbr,
-                         self.collision.distance_ratio * self.d0, self.collision.restitution, dt)
+            # passes until no close pair approaches: one pass can push a particle off one partner into another
+            for k in range(COLLISION_PASSES):
+                if kx.collision(P.x, P.z, P.vx, P.vz, P.kind, self.ptr, self.nbr,
+                                self.collision.distance_ratio * self.d0, self.collision.restitution, dt) == 0:
+                    break
+                if k > 0:
+                    self.collision_repasses += 1  # a pass after the first changed a velocity
         if self.wall_guard is not None:
             nx, nz = kw.wall_normals(P.x, P.z, P.kind, self.ptr, self.nbr, 1.5 * self.d0)
             self.wall_guard_hits += kw.wall_guard(P.x, P.z, P.vx, P.vz, P.kind, self.ptr, self.nbr, nx, nz,
@@ -720,6 +734,8 @@ class MPSModel:
             ds.attrs[f"return_pump_{w.name}_owed_max_m2"] = w.owed_max
         if self.p_floor is not None:
             ds.attrs["tension_floor_Pa"], ds.attrs["tension_floor_hits"] = self.p_floor, self.tension_floor_hits
+        if self.collision is not None:
+            ds.attrs["collision_repasses"] = self.collision_repasses
         if self.wall_guard is not None:
             ds.attrs["wall_guard_hits"] = self.wall_guard_hits
         if self.paddle_guard:

@@ -45,7 +45,9 @@ def collision(x, z, vx, vz, kind, ptr, nbr, dist, restitution, dt):
     (1 + e) m_j/(m_i + m_j) of the approach velocity (m_j/(m_i+m_j) = 1/2 between fluid particles, 1 against
     a wall), and shift r_i by the velocity change times dt.  Velocity changes are gathered first (rows in
     parallel, each written by its own thread), applied after, so the result does not depend on particle order
-    or thread count."""
+    or thread count.  Returns the number of fluid particles it changed: one pass can leave a pair approaching
+    (a particle pushed off one partner into another, which it was not approaching before), so the model repeats
+    the pass while it changes anything (``model.COLLISION_PASSES``)."""
     n = x.shape[0]
     dvx = np.zeros(n)
     dvz = np.zeros(n)
@@ -72,9 +74,12 @@ def collision(x, z, vx, vz, kind, ptr, nbr, dist, restitution, dt):
             f = (1.0 + restitution) * share * approach
             dvx[i] -= f * ex
             dvz[i] -= f * ez
+    changed = 0
     for i in range(n):
         if dvx[i] != 0.0 or dvz[i] != 0.0:
             vx[i] += dvx[i]
             vz[i] += dvz[i]
             x[i] += dvx[i] * dt
             z[i] += dvz[i] * dt
+            changed += 1
+    return changed

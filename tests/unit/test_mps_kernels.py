@@ -233,3 +233,21 @@ def test_predict_correct_equal_twin_and_end_at_r_plus_dt_u(cloud, theta):
     np.testing.assert_allclose(x[f], c["x"][f] + dt * vx[f], rtol=0, atol=1e-14)
     np.testing.assert_allclose(z[f], c["z"][f] + dt * vz[f], rtol=0, atol=1e-14)
     assert np.array_equal(x[~f], c["x"][~f]) and np.array_equal(vx[~f], c["vx"][~f])
+
+
+def test_collision_reports_what_it_changed_and_a_second_pass_parts_a_squeezed_pair():
+    """k -> i -> j in a line: k runs into i (0.4 apart), which is 0.45 from j and not approaching it.  The first
+    pass pushes i off k into j (now approaching j), the passes after it part them (model.COLLISION_PASSES)."""
+    x = np.array([-0.4, 0.0, 0.45]); z = np.zeros(3)
+    vx = np.array([2.0, 0.0, 0.0]); vz = np.zeros(3)
+    kind = np.array([FLUID, FLUID, FLUID], np.int64)
+    ptr = np.array([0, 2, 4, 6]); nbr = np.array([1, 2, 0, 2, 0, 1])
+    assert kx.collision(x, z, vx, vz, kind, ptr, nbr, 0.5, 0.2, 0.0) == 2  # k and i
+    assert vx[1] > vx[2]  # i now approaches j
+    passes = 1
+    while kx.collision(x, z, vx, vz, kind, ptr, nbr, 0.5, 0.2, 0.0) > 0:
+        passes += 1
+        assert passes < 10
+    assert passes >= 2
+    assert vx[0] <= vx[1] <= vx[2]  # no close pair approaches
+    np.testing.assert_allclose(vx.sum(), 2.0)  # fluid pairs: momentum kept

@@ -42,6 +42,36 @@ damping and a softer start in the rig, are candidates; nothing in the near field
 dt: at dt_max 2 ms (d0 = 0.02 m) the run is worse (r(0) 0.939; the surface gauge's mean sits 2.6 cm below the column
 gauge's: the water near the wall packs closer, the mixed source's density term acting per step), so the case keeps
 the default 1 ms.
+
+Shallow water with bores (cases/sloshing_bouscasse.yaml, ``-m long``): Bouscasse, Antuono, Colagrossi & Lugni
+(2013), series 5, tank 1 m long, water 0.03 m deep, swayed as X = 0.07 sin(w t) at w = 1.231 w_1 (T = 2.9993 s),
+the tank starting at once with the water at rest in the laboratory; elevation 0.05 m from the left wall over t / T =
+8.5 ... 11 against the record digitised by PySPH.  A bore runs to and fro and climbs each wall to ~2 h once a period.
+Targets (ours): correlation at zero lag >= 0.90 and |best lag| <= 0.03 T (the bore's arrival); each of the record's
+three bore peaks at the gauge within 15 %.  Measured (2026-12-24, surface gauge, dt_max 1 ms):
+
+    d0 [m]   h/d0  r(0)   best lag   bore peaks simulated / record [m]                    troughs
+    0.005    6     0.942  -0.007 T   0.0575 / 0.056, 0.0579 / 0.060, 0.0619 / 0.059       ~-0.018 against -0.011 m
+    0.0025   12    runs through since the collision change (below); its gauge numbers: the stop note of 2026-12-24
+
+Single realisations scatter: at d0 = 5 mm, before the collision change below (with one pass: the same case, and a
+study script with a period written to 7 digits) 0.975 / -0.005 T with peaks -4 ... -8 % and 0.953 / -0.016 T with
++1 ... +4 %.  At PySPH's resolution (h/d0 = 6) the bores reach the wall within 0.02 T (0.05 s) and climb it
+within 8 % of the record; between bores the water at the gauge sits ~7 mm (1.4 d0) below the record's.
+
+At d0 = 2.5 mm the run first stopped (loudly, keeping its last good state): at t = 8.82 s two fluid particles of a
+bore came 0.30 d0 apart, approaching each other at 1.2 m/s; their one close weight (w = r_e / r - 1 = 9.3) lifts
+n* above beta n0, so neither was free surface although their other neighbours were (18 neighbours within r_e
+against a lattice's 28), and the PPE's velocity-divergence source gave both ~17 kPa (the water around them: 0-600
+Pa).  One was kicked at 13 m/s, another at 21 m/s a step later, and it left over the 0.6 m walls.  The particle
+collision (0.5 d0) had made the pair: in the step before, the pressure correction had left it 0.385 d0 apart and
+receding at 0.27 m/s, and the single collision pass pushed one of the two off a third particle into the other
+(0.302 d0, approaching at 1.23 m/s).  The collision now repeats its pass while a pass changes anything
+(``mps.model.COLLISION_PASSES``), and the run goes through the 33.6 s (42 783 steps, fastest fluid particle 3.7 m/s:
+a run-up jet on the wall; shortest step 0.27 ms).  A second free-surface test on the neighbour count (fewer than
+0.7 of the lattice's 28: free surface) was tried before that and dropped: it caught the pair, but the run (another
+realisation) then stopped at t = 11.36 s on a pair 0.31 d0 apart beside the left wall, made the same way (25
+neighbours with the wall's, so not caught; 10 kPa, one kicked at 9.2 m/s through the wall).
 """
 
 from __future__ import annotations
@@ -56,13 +86,17 @@ from mps.kernels.kinds import FLUID
 from mps.model import MPSModel
 
 ROOT = Path(__file__).resolve().parents[2]
-CASE = ROOT / "cases" / "sloshing_faltinsen.yaml"
-RECORD = ROOT / "tests" / "data" / "sloshing" / "pysph_faltinsen2000_h0.6_T1.3_elevation.csv"
+DATA = ROOT / "tests" / "data" / "sloshing"
+CASES = {"faltinsen": ROOT / "cases" / "sloshing_faltinsen.yaml", "bouscasse": ROOT / "cases" / "sloshing_bouscasse.yaml"}
+RECORDS = {"faltinsen": DATA / "pysph_faltinsen2000_h0.6_T1.3_elevation.csv",   # t [s], eta [m]
+           "bouscasse": DATA / "pysph_bouscasse2013_series5.csv"}              # t / T, eta [m]
 GAUGE = "eta_left"
-CORRELATION_MIN, LAG_MAX_S = 0.95, 0.05
-HEIGHT_TOLERANCE = 0.15      # std ratio against the record
-LINEAR_TOLERANCE = 0.10      # std ratio against linear theory, at a quarter of the sway
+CORRELATION_MIN, LAG_MAX_S = 0.95, 0.05          # Faltinsen: against the record and against linear theory
+HEIGHT_TOLERANCE = 0.15      # Faltinsen: std ratio against the record
+LINEAR_TOLERANCE = 0.10      # Faltinsen: std ratio against linear theory, at a quarter of the sway
 MEASURED_STD_RATIO = {0.02: 1.22, 0.01: 1.37}
+BORE_CORRELATION_MIN, BORE_LAG_MAX_T = 0.90, 0.03  # Bouscasse: lag in periods
+BORE_HEIGHT_TOLERANCE = 0.15  # Bouscasse: each bore's peak at the gauge against the record's
 
 
 def linear_elevation(t, x, length, depth, amplitude, period, g=9.81, n_modes=200):
@@ -93,8 +127,8 @@ def compare(t_ref, e_ref, t_sim, e_sim):
     return float(r[np.argmin(np.abs(lags))]), float(lags[np.argmax(r)]), float(e.std() / e_ref.std())
 
 
-def _run(d0: float, amplitude: float | None = None):
-    scene, _ = load_scene(CASE)
+def _run(case: str, d0: float, amplitude: float | None = None):
+    scene, _ = load_scene(CASES[case])
     nf = scene.near_field
     motion = nf.tank_motion if amplitude is None else nf.tank_motion.model_copy(update={"amplitude_m": amplitude})
     nf = nf.model_copy(update={"particle_spacing_m": d0, "tank_motion": motion})
@@ -105,28 +139,29 @@ def _run(d0: float, amplitude: float | None = None):
     return nf, m, n0
 
 
-def _record():
-    a = np.loadtxt(RECORD, delimiter=",", skiprows=1)
-    return a[:, 0], a[:, 1]
+def _record(case: str, period: float):
+    """The record's times [s] and elevations [m]."""
+    a = np.loadtxt(RECORDS[case], delimiter=",", skiprows=1)
+    return a[:, 0] * (period if case == "bouscasse" else 1.0), a[:, 1]
 
 
 _RUNS: dict = {}
 
 
-def _cached(d0, amplitude=None):
-    key = (d0, amplitude)
+def _cached(case, d0, amplitude=None):
+    key = (case, d0, amplitude)
     if key not in _RUNS:
-        _RUNS[key] = _run(d0, amplitude)
+        _RUNS[key] = _run(case, d0, amplitude)
     return _RUNS[key]
 
 
-def _against_record(d0):
-    nf, m, n0 = _cached(d0)
+def _against_record(d0, case="faltinsen"):
+    nf, m, n0 = _cached(case, d0)
     ds = m.probes_dataset()
-    t_ref, e_ref = _record()
+    t_ref, e_ref = _record(case, nf.tank_motion.period_s)
     r0, lag, ratio = compare(t_ref, e_ref, ds.time.values, ds[GAUGE].values)
-    print(f"\nsloshing d0 = {d0} m against the record: r(0) {r0:.3f}, best lag {lag:+.3f} s, std ratio {ratio:.3f} "
-          f"({m.step_count} steps)")
+    print(f"\nsloshing ({case}) d0 = {d0} m against the record: r(0) {r0:.3f}, best lag {lag:+.3f} s, std ratio "
+          f"{ratio:.3f} ({m.step_count} steps)")
     return nf, m, n0, r0, lag, ratio
 
 
@@ -134,9 +169,14 @@ _CI = pytest.param(0.02, id="d0_0.02")
 _LONG = pytest.param(0.01, id="d0_0.01", marks=pytest.mark.long)
 
 
-@pytest.mark.parametrize("d0", [_CI, _LONG])
-def test_runs_clean_and_keeps_its_water(d0):
-    nf, m, n0, *_ = _against_record(d0)
+@pytest.mark.parametrize("case, d0", [pytest.param("faltinsen", 0.02, id="faltinsen-d0_0.02"),
+                                      pytest.param("faltinsen", 0.01, id="faltinsen-d0_0.01", marks=pytest.mark.long),
+                                      pytest.param("bouscasse", 0.005, id="bouscasse-d0_0.005",
+                                                   marks=pytest.mark.long),
+                                      pytest.param("bouscasse", 0.0025, id="bouscasse-d0_0.0025",
+                                                   marks=pytest.mark.long)])
+def test_runs_clean_and_keeps_its_water(case, d0):
+    nf, m, n0 = _cached(case, d0)
     P = m.particles
     f = P.kind == FLUID
     assert int(np.count_nonzero(f)) == n0
@@ -165,7 +205,7 @@ def test_sloshing_has_the_records_height(d0):
 
 @pytest.mark.long
 def test_small_sway_follows_linear_theory():
-    nf, m, n0 = _cached(0.01, 0.008)
+    nf, m, n0 = _cached("faltinsen", 0.01, 0.008)
     tm = nf.tank_motion
     ds = m.probes_dataset()
     x_gauge = next(p.x_m for p in nf.probes if p.name == GAUGE) - nf.domain.x_min_m
@@ -193,3 +233,48 @@ def test_linear_theory_is_the_forced_oscillator():
     assert np.allclose(one_mode, sol.y[0], atol=1e-8)
     # the water leaves the left wall first: the tank accelerates to -x at t = 0 (X'' = -a sigma^2)
     assert linear_elevation([0.2], 0.05, L, h, a, T)[0] < 0.0
+
+
+def bore_peaks(t, eta, period, record_t):
+    """Per bore in the record: the highest elevation and its time in (c - 0.5, c + 0.3) T around each whole number c
+    of periods whose bore the record holds (the bore reaches the gauge ~0.12 T before c T; the record must span
+    (c - 0.3) T ... (c - 0.1) T)."""
+    out = []
+    for c in range(int(np.ceil(record_t.min() / period + 0.3)), int(np.floor(record_t.max() / period + 0.1)) + 1):
+        k = (t > (c - 0.5) * period) & (t < (c + 0.3) * period)
+        i = int(np.argmax(eta[k]))
+        out.append((float(t[k][i]), float(eta[k][i])))
+    return out
+
+
+def _bores(d0):
+    nf, m, n0 = _cached("bouscasse", d0)
+    ds = m.probes_dataset()
+    T = nf.tank_motion.period_s
+    t_ref, e_ref = _record("bouscasse", T)
+    r0, lag, _ = compare(t_ref, e_ref, ds.time.values, ds[GAUGE].values)
+    sim = bore_peaks(ds.time.values, ds[GAUGE].values, T, t_ref)
+    ref = bore_peaks(t_ref, e_ref, T, t_ref)
+    print(f"\nsloshing (bouscasse) d0 = {d0} m: r(0) {r0:.3f}, best lag {lag / T:+.3f} T; bore peaks "
+          + ", ".join(f"{s[1]:.4f} / {r[1]:.4f} m at {s[0] / T:.3f} / {r[0] / T:.3f} T" for s, r in zip(sim, ref))
+          + f" (simulated / record; {m.step_count} steps)")
+    return T, r0, lag, sim, ref
+
+
+_BORES = [pytest.param(0.005, id="d0_0.005", marks=pytest.mark.long),
+          pytest.param(0.0025, id="d0_0.0025", marks=pytest.mark.long)]
+
+
+@pytest.mark.parametrize("d0", _BORES)
+def test_bores_reach_the_wall_on_time(d0):
+    T, r0, lag, sim, ref = _bores(d0)
+    assert r0 >= BORE_CORRELATION_MIN
+    assert abs(lag) <= BORE_LAG_MAX_T * T
+
+
+@pytest.mark.parametrize("d0", _BORES)
+def test_bores_climb_the_wall_as_high(d0):
+    T, r0, lag, sim, ref = _bores(d0)
+    assert len(sim) == len(ref) == 3
+    for (_, hs), (_, hr) in zip(sim, ref):
+        assert abs(hs / hr - 1.0) <= BORE_HEIGHT_TOLERANCE
