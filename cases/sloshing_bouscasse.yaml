@@ -14,7 +14,8 @@
 #   0.0579 / 0.0619 against 0.056 / 0.060 / 0.059 m); between bores the gauge sits ~7 mm below the record's level.
 #   At d0 = 2.5 mm the run stopped at t = 8.87 s with one collision pass per step (a spray pair 0.30 d0 apart kicked
 #   at 13-21 m/s, a particle out over the walls; the test's docstring has the analysis); with the collision repeated
-#   until no close pair approaches it runs the 33.6 s (42 783 steps, fastest fluid particle 3.7 m/s).
+#   until no close pair approaches it runs the 33.6 s (42 713 steps): correlation 0.973, lag 0.000 T, but the bore
+#   peaks are 0.0478 / 0.0481 / 0.0504 m, 0.80-0.85 of the record's (height target missed at h/d0 = 12).
 #   flume-nest run cases/sloshing_bouscasse.yaml --out DIR   (probes.nc: eta_left)
 name: sloshing_bouscasse
 description: Bouscasse et al. (2013) shallow sloshing, series 5, L = 1 m, h = 0.03 m, sway 0.07 m at 1.231 w_1, 11.2 periods
