@@ -184,10 +184,9 @@ import yaml
 
 from coupling.sweep import set_dotted
 from mps.errors import Diverged
-from mps.kernels import explicit as kx
 from mps.kernels.gradient_corrected import gradient_corrected
 from mps.kernels.kinds import DUMMY, FLUID
-from mps.model import COLLISION_PASSES, MPSModel
+from mps.model import MPSModel
 from mps.options import NearField, Pressure, WallForceProbe
 from mps.probes import WallForce
 
@@ -265,10 +264,7 @@ class Instrumented(MPSModel):
         e2 = self.energy()
         c = self._collision
         if c is not None:
-            for _ in range(COLLISION_PASSES):  # as the model does
-                if kx.collision(P.x, P.z, P.vx, P.vz, P.kind, self.ptr, self.nbr, c.distance_ratio * self.d0,
-                                c.restitution, dt) == 0:
-                    break
+            self._collide(c, dt)
         e3 = self.energy()
         # symplectic Euler books -g^2 dt^2/2 per fluid particle to gravity and gives it back in the correction
         # (du = +g dt in still water): moved from one to the other so each column shows its own excess

@@ -587,13 +587,7 @@ class MPSModel:
                          self.shifting.max_shift_ratio * self.d0)
             self.max_shift = max(self.max_shift, s)
         if self.collision is not None:
-            # passes until no close pair approaches: one pass can push a particle off one partner into another
-            for k in range(COLLISION_PASSES):
-                if kx.collision(P.x, P.z, P.vx, P.vz, P.kind, self.ptr, self.nbr,
-                                self.collision.distance_ratio * self.d0, self.collision.restitution, dt) == 0:
-                    break
-                if k > 0:
-                    self.collision_repasses += 1  # a pass after the first changed a velocity
+            self._collide(self.collision, dt)
         if self.wall_guard is not None:
             nx, nz = kw.wall_normals(P.x, P.z, P.kind, self.ptr, self.nbr, 1.5 * self.d0)
             self.wall_guard_hits += kw.wall_guard(P.x, P.z, P.vx, P.vz, P.kind, self.ptr, self.nbr, nx, nz,
@@ -605,6 +599,18 @@ class MPSModel:
         tm["correction"] += _time.perf_counter() - c4
         self._check(dt)
         return dt
+
+    def _collide(self, c, dt: float) -> None:
+        """The particle collision ``c`` (``near_field.collision``) at the present positions, its pass repeated
+        until no close pair approaches (at most COLLISION_PASSES: one pass can push a particle off one partner
+        into another); the passes after the first that changed a velocity are counted (``collision_repasses``)."""
+        P = self.particles
+        for k in range(COLLISION_PASSES):
+            if kx.collision(P.x, P.z, P.vx, P.vz, P.kind, self.ptr, self.nbr, c.distance_ratio * self.d0,
+                            c.restitution, dt) == 0:
+                break
+            if k > 0:
+                self.collision_repasses += 1
 
     def _after_step(self, before) -> None:
         """Crossing counters (positions before and after the step, same order), outflow removal, inflow
