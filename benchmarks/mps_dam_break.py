@@ -17,6 +17,7 @@ Peer (issue 2): DualSPHysics 5.0 CPU, 2 threads, spacing 0.01 m: 316 s of wall t
     python benchmarks/mps_dam_break.py --spacings 0.02
     python benchmarks/mps_dam_break.py --spacings 0.02 0.01 0.005 --sim-s 1 1 0.1   # 80k for 0.1 s only
     python benchmarks/mps_dam_break.py --spacings 0.01 --courant 0.2   # another Courant number (mps/README.md)
+    python benchmarks/mps_dam_break.py --spacings 0.005 --dt-max 0.0005   # d0 = 5 mm needs it (mps/README.md)
 """
 
 from __future__ import annotations
@@ -41,9 +42,11 @@ MM_FILES = ("pysph_mm_n2_2_a2.25in.csv", "pysph_mm_n2_2_a1.125in.csv")
 L, HEIGHT, TANK, WALL_TOP = 1.0, 2.0, 4.0, 5.0
 
 
-def scene(d0: float, sim_s: float, courant: float | None = None) -> NearField:
+def scene(d0: float, sim_s: float, courant: float | None = None, dt_max: float | None = None) -> NearField:
+    numerics = {**({"courant": courant} if courant is not None else {}),
+                **({"dt_max_s": dt_max} if dt_max is not None else {})}
     return NearField.model_validate({
-        **({"numerics": {"courant": courant}} if courant is not None else {}),
+        **({"numerics": numerics} if numerics else {}),
         "duration_s": sim_s,
         "particle_spacing_m": d0,
         "domain": {"x_min_m": 0.0, "x_max_m": TANK, "z_min_m": 0.0, "z_max_m": WALL_TOP},
@@ -66,8 +69,8 @@ def front_error(T_sim, Z_sim) -> float:
     return float(np.sqrt(np.mean(np.concatenate(rel) ** 2)))
 
 
-def run(d0: float, sim_s: float, courant: float | None = None) -> None:
-    m = MPSModel(scene(d0, sim_s, courant))
+def run(d0: float, sim_s: float, courant: float | None = None, dt_max: float | None = None) -> None:
+    m = MPSModel(scene(d0, sim_s, courant, dt_max))
     m.step()  # warm-up: numba compilation (or cache load) is not timed
     s0, t0 = m.step_count, m.t
     for k in m.timers:
@@ -100,12 +103,18 @@ def main(argv=None) -> None:
     ap.add_argument("--sim-s", type=float, nargs="+", default=[1.0],
                     help="simulated seconds [s]: one value for all spacings, or one per spacing")
     ap.add_argument("--courant", type=float, default=None, help="numerics.courant (default: the model's)")
+    ap.add_argument("--dt-max", type=float, nargs="+", default=None,
+                    help="numerics.dt_max_s [s] (default: the model's): one value, or one per spacing")
     a = ap.parse_args(argv)
     if len(a.sim_s) not in (1, len(a.spacings)):
         ap.error("--sim-s: give one value or one per spacing")
+    if a.dt_max is not None and len(a.dt_max) not in (1, len(a.spacings)):
+        ap.error("--dt-max: give one value or one per spacing")
     sims = a.sim_s * len(a.spacings) if len(a.sim_s) == 1 else a.sim_s
-    for d0, sim_s in zip(a.spacings, sims):
-        run(d0, sim_s, a.courant)
+    dts = [None] * len(a.spacings) if a.dt_max is None else (
+        a.dt_max * len(a.spacings) if len(a.dt_max) == 1 else a.dt_max)
+    for d0, sim_s, dt_max in zip(a.spacings, sims, dts):
+        run(d0, sim_s, a.courant, dt_max)
 
 
 if __name__ == "__main__":

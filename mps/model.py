@@ -24,9 +24,11 @@ One step (seed eqs 2-13):
    and restores the state of the last good step.
 
 dt follows the Courant condition of eq 12, dt = min(alpha_dt d0 / u_max, dt_max), also bounded by the viscous
-limit 0.125 d0^2/nu and by SURFACE_WAVE_FRACTION = 0.2 of the period of the shortest surface wave the lattice
+limit 0.125 d0^2/nu, by SURFACE_WAVE_FRACTION = 0.2 of the period of the shortest surface wave the lattice
 carries (wavelength 2 d0, deep water: T_s = 2 sqrt(pi d0 / g)), so that omega dt <= 0.4 pi = 1.26 < 2, the stability
-limit of the symplectic gravity-pressure update, whatever dt_max a scene sets (mps/README.md "Time step").  Isolated particles
+limit of the symplectic gravity-pressure update, whatever dt_max a scene sets (mps/README.md "Time step"), and by
+the long-wave celerity of the initial water, dt <= c d0 / sqrt(g H0) (c = numerics.celerity_courant, 0.5; H0 the
+water's initial height range), which binds only in deep water at fine spacing (H0/d0 of a few hundred).  Isolated particles
 (no neighbour inside r_e) have empty interaction sums, so they move ballistically under gravity (seed §2.3.3) until they meet water again.
 """
 
@@ -241,14 +243,22 @@ class MPSModel:
             raise ValueError("near_field: the fluid regions contain no particle")
         # the shortest surface wave of the lattice (wavelength 2 d0, omega^2 = g pi / d0) resolved by
         # 1 / SURFACE_WAVE_FRACTION steps per period (module doc; until the Courant default went to 0.4 on
-        # 2026-12-21 it was alpha_dt, which at 0.4 would give omega dt = 2.5, past the limit 2).  Until 2026-12-21
-        # dt was also bounded by alpha_dt d0 / sqrt(g H) (the long-wave celerity of the initial water: 1.65 ms in
-        # the CI nest); that bound went in on 12-12 after the dam break at d0 = L/80 had pushed particles through
-        # the floor at dt = 1 ms, which the code since (wall guard, pressure stage at r_k) no longer does, and it
-        # cost the wave cases up to 3x in steps for nothing measurable (mps/README.md "Time step")
+        # 2026-12-21 it was alpha_dt, which at 0.4 would give omega dt = 2.5, past the limit 2)
         g = opt.fluid.gravity_m_s2
         if g > 0:
             self.dt_max = min(self.dt_max, SURFACE_WAVE_FRACTION * 2.0 * np.sqrt(np.pi * d0 / g))
+        # H0: the initial water's height range (the celerity bound and the tension floor)
+        fz = P.z[P.kind == FLUID]
+        self.h0 = float(fz.max() - fz.min()) + d0
+        # the long-wave celerity bound dt <= c d0 / sqrt(g H0) (numerics.celerity_courant, mps/README.md
+        # "Time step: the celerity bound"): a deep, violent body of water (the 1 m x 2 m dam break at d0 = 5 mm,
+        # H0 = 400 d0) is wrecked within its first 0.1-0.3 s at dt = 0.73-1 ms, before its particles are fast
+        # enough for the Courant bound; at 0.5-0.6 ms it runs clean.  In the cases here it binds nowhere else
+        # but in the FULL-size nest of the tests (4 -> 3.1 ms).  (An alpha_dt d0 / sqrt(g H0) bound at alpha_dt
+        # 0.2 was in from 12-12 to 12-21 and cost the wave cases up to 3x in steps.)
+        c_cel = opt.numerics.celerity_courant
+        if c_cel is not None and g > 0:
+            self.dt_max = min(self.dt_max, c_cel * d0 / np.sqrt(g * self.h0))
 
         self.escape_bounds = escape_bounds(opt.domain, d0)
 
@@ -286,9 +296,7 @@ class MPSModel:
         self.surface_pressure = SurfacePressure(P.n) if ps.surface_pressure == "half_spacing" else None
         self.p_floor = None
         if ps.tension_floor is not None and not ps.clamp_negative:
-            fz = P.z[P.kind == FLUID]
-            h0 = float(fz.max() - fz.min()) + d0 if fz.size else d0
-            self.p_floor = -ps.tension_floor * self.rho * opt.fluid.gravity_m_s2 * h0
+            self.p_floor = -ps.tension_floor * self.rho * opt.fluid.gravity_m_s2 * self.h0
         self.tension_floor_hits = 0
         self.collision_repasses = 0  # collision passes after a step's first that changed a velocity (probes.nc)
         self.collision = opt.collision

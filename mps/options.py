@@ -198,6 +198,12 @@ class Numerics(_Strict):
                                                           "particle at 507 m/s, mps/README.md 'Courant above 0.4')")
     dt_max_s: float = Field(1.0e-3, gt=0, description="upper bound of dt (seed eq 12); in slow water (waves) it "
                                                       "is what sets dt")
+    celerity_courant: float | None = Field(
+        0.5, gt=0, le=1, description="c of the celerity bound dt <= c d0 / sqrt(g H0), H0 the initial water's "
+                                     "height range (null: none).  The 1 m x 2 m dam break at d0 = 5 mm ran its "
+                                     "second clean at dt_max 0.5 ms (c = 0.44) and to 0.45 s at 0.6 ms (0.53), "
+                                     "diverged at 0.73 ms (0.65) and 1 ms (0.89); calm waves run at 0.65 "
+                                     "(mps/README.md 'Time step: the celerity bound')")
     dt_min_s: float = Field(1.0e-7, gt=0, description="a run whose dt falls below this stops")
     re_density: float = Field(3.1, gt=1, le=5, description="r_e / d0 for number density and gradient")
     re_laplacian: float = Field(3.1, gt=1, le=5, description="r_e / d0 for the Laplacian (viscosity, PPE)")

@@ -1,6 +1,7 @@
 """The time step (mps/model.py ``_dt``, mps/README.md "Time step"): dt = min(alpha_dt d0 / max|u|, dt_max) with alpha_dt =
 ``numerics.courant`` (seed eq 12), and dt_max itself never above SURFACE_WAVE_FRACTION of the period of the lattice's
-shortest surface wave, T_s = 2 sqrt(pi d0 / g), whatever the Courant number."""
+shortest surface wave, T_s = 2 sqrt(pi d0 / g), whatever the Courant number, nor above the celerity bound
+c d0 / sqrt(g H0) (``numerics.celerity_courant``, H0 the initial water's height range)."""
 
 from __future__ import annotations
 
@@ -42,11 +43,27 @@ def test_courant_sets_dt_for_fast_water(courant):
 def test_surface_wave_bound_does_not_follow_the_courant_number(courant):
     """A huge dt_max is cut to 0.2 T_s (omega dt = 0.4 pi < 2 for the symplectic gravity-pressure update), not to
     alpha_dt T_s: at alpha_dt = 0.4 that would give omega dt = 2.5, unstable."""
-    m = MPSModel(_tank(courant=courant, dt_max_s=10.0))
+    m = MPSModel(_tank(courant=courant, dt_max_s=10.0, celerity_courant=None))
     T_s = 2.0 * np.sqrt(np.pi * D0 / m.opt.fluid.gravity_m_s2)
     assert m.dt_max == pytest.approx(SURFACE_WAVE_FRACTION * T_s, rel=1e-12)
     assert m._dt() == pytest.approx(SURFACE_WAVE_FRACTION * T_s, rel=1e-12)  # water at rest
     assert 2 * np.pi / T_s * m.dt_max < 2.0
+
+
+def test_celerity_bound_binds_deep_water_only():
+    """dt_max <= c d0 / sqrt(g H0): here H0 = 5 rows of 0.02 m = 0.1 m, so 0.5 x 0.02 / sqrt(0.981) = 10.1 ms; a
+    scene's smaller dt_max stays; null removes the bound (then the surface-wave bound, 32 ms, is what is left)."""
+    g = 9.81
+    m = MPSModel(_tank(dt_max_s=10.0))
+    assert m.opt.numerics.celerity_courant == 0.5
+    assert m.h0 == pytest.approx(0.1, rel=1e-12)
+    assert m.dt_max == pytest.approx(0.5 * D0 / np.sqrt(g * 0.1), rel=1e-12)
+    assert MPSModel(_tank(dt_max_s=10.0, celerity_courant=0.25)).dt_max == pytest.approx(
+        0.25 * D0 / np.sqrt(g * 0.1), rel=1e-12)
+    assert MPSModel(_tank(dt_max_s=1.0e-3)).dt_max == 1.0e-3
+    T_s = 2.0 * np.sqrt(np.pi * D0 / g)
+    assert MPSModel(_tank(dt_max_s=10.0, celerity_courant=None)).dt_max == pytest.approx(
+        SURFACE_WAVE_FRACTION * T_s, rel=1e-12)
 
 
 def test_courant_above_the_tested_range_is_refused():

@@ -22,7 +22,8 @@ far-field height, less what the MPS loses at its resolution.
 Sizes: ``CI`` (default suite): h = 0.15 m, T = 0.7 s (kh = 1.39, L = 0.676 m), H = 28 mm at the section,
 d0 = 0.01 m (h/d0 = 15, L/d0 = 68, H/d0 = 2.8), dt_max 4e-3 s (175 steps per period), a 3.2 m flume, ~1 620 MPS
 steps per run (~70 s on one thread); ``FULL`` (``-m long``): the same waves at d0 = 0.0075 m (h/d0 = 20, L/d0 =
-90) -- a resolution step, the CI case already being the issue's statement (2 L); ~1 670 steps per run (~2 min).
+90) -- a resolution step, the CI case already being the issue's statement (2 L); ~1 670 steps per run (~2 min) at
+4 ms until 2026-12-24, at 3 ms since (the model's celerity bound, 3.09 ms there).
 Until 2026-12-21 both ran at dt 1.65 / 1.24 ms, the celerity bound alpha_dt d0 / sqrt(g H) the model had then
 (3 933 / 5 243 steps); at 4 ms the three CI realisations gave the same heights within their scatter (the
 measured levels in test_coupling_nest_mps.py and test_coupling_nest_mps_piston_biesel.py; mps/README.md "Time step").
@@ -30,8 +31,9 @@ measured levels in test_coupling_nest_mps.py and test_coupling_nest_mps_piston_b
 Realisations (since 2026-12-19): one run is one chaotic realisation of the particle field, and at CI size a
 3-period window at one gauge scatters by sd 0.02-0.04 from run to run (five runs per kind and setting,
 2026-12-19: flexible 0.86-0.97 at 1 L, 0.90-1.01 at 2 L).  ``realisations`` therefore runs each kind at the three
-``REALISATIONS_DT_MAX`` (3.9 / 4.0 / 4.1 ms; they set dt, except where the particle-speed Courant bound
-alpha_dt d0 / max|u| binds for a few steps): the same physics with a step 2.5 % apart, which is enough to give
+``realisations_dt_max`` of its flume (CI 3.9 / 4.0 / 4.1 ms; FULL 2.95 / 3.0 / 3.05 ms since 2026-12-24, under
+the model's celerity bound of 3.09 ms there; they set dt, except where the particle-speed Courant bound
+alpha_dt d0 / max|u| binds for a few steps): the same physics with a step 1.7-2.5 % apart, which is enough to give
 another realisation.  The tests judge the mean of the three ratios.
 """
 
@@ -67,6 +69,8 @@ class Flume:
     ramp_periods: float = 2.0  # nest ramp [T]
     n_periods: int = 4  # length of the measuring window [T] (shortened if the reflection comes first)
     xs: float = 8.0  # far-field coupling section (5 m from the source at x = 3 m)
+    #: dt_max values of the realisations (module doc)
+    realisations_dt_max: tuple = (3.9e-3, 4.0e-3, 4.1e-3)
 
     @property
     def k(self) -> float:
@@ -179,19 +183,17 @@ def report(fl: Flume, kind: str, r: dict) -> str:
 
 
 CI = Flume("ci", h=0.15, T=0.7, Hw=0.03, d0=0.01, flume=3.2, dt_max=4e-3, n_periods=3)
-FULL = Flume("full", h=0.15, T=0.7, Hw=0.03, d0=0.0075, flume=3.2, dt_max=4e-3, n_periods=3)
-
-
-
-#: dt_max values of the realisations (module doc)
-REALISATIONS_DT_MAX = (3.9e-3, 4.0e-3, 4.1e-3)
+#: FULL below the model's celerity bound 0.5 d0 / sqrt(g h) = 3.09 ms (mps/README.md "Time step: the celerity bound"):
+#: realisations at 3.9-4.1 ms would all run at 3.09 ms, the same bits three times
+FULL = Flume("full", h=0.15, T=0.7, Hw=0.03, d0=0.0075, flume=3.2, dt_max=3e-3, n_periods=3,
+             realisations_dt_max=(2.95e-3, 3.0e-3, 3.05e-3))
 
 
 def realisations(fl: Flume, kind: str, out_root: Path) -> dict:
-    """Run ``fl`` with each of REALISATIONS_DT_MAX; per gauge the mean ratio H_mps / H_far (``ratio``), its
+    """Run ``fl`` with each of its ``realisations_dt_max``; per gauge the mean ratio H_mps / H_far (``ratio``), its
     sample standard deviation (``sd``) and the single ratios (``ratios``), and the runs' step counts."""
     runs = []
-    for dt in REALISATIONS_DT_MAX:
+    for dt in fl.realisations_dt_max:
         f = dataclasses.replace(fl, dt_max=dt)
         out = Path(out_root) / f"dt_max_{dt * 1e3:.2f}ms"
         r = run_and_measure(f, kind, out)

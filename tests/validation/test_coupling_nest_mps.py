@@ -60,6 +60,11 @@ in 1 of the Biesel piston's; at 0.4 in none, so every realisation is new (one th
 -- all inside 10 %, the CI flexible wall at 2 L by 1 %.  Pooled with the runs above (the same physics: the bound
 acted in a few spray steps only) CI (nine) flexible 0.950 / 0.939, Biesel piston 0.943 / 0.938; FULL (six)
 flexible 0.983 / 0.953, Biesel piston 0.955 / 0.967: MEASURED_CI / MEASURED_FULL since.
+2026-12-24: the model's celerity bound 0.5 d0 / sqrt(g H0) (mps/README.md "Time step: the celerity bound") caps FULL
+at 3.09 ms, so its realisations run at dt_max 2.95 / 3.0 / 3.05 ms (2 198 / 2 162 / 2 126 steps; CI, 4.12 ms, is
+untouched): FULL flexible 1 L 0.947 (0.981, 0.950, 0.910), 2 L 0.982 (0.969, 1.003, 0.975); Biesel piston 0.939
+(0.935, 0.968, 0.915), 0.967 (0.958, 0.965, 0.977); flux-matched piston 0.897 (0.904, 0.903, 0.883), 0.920 (0.914,
+0.916, 0.929) -- inside the guards (`python -m pytest -m long -s -n0 -k full` on the three nest files).
 
 Which is closer: the flexible wall, at both gauges in the mean and in every single realisation at 2 L but one
 (dt_max 2.1 ms: 0.904 against the piston's 0.940).  Why: the flux-matched piston feeds only the depth mean of the

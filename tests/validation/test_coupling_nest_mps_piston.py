@@ -51,7 +51,7 @@ from _nest_flume import guard, kind_fixtures  # noqa: E402
 
 #: measured mean ratios H_mps / H_far (1 L, 2 L) over the six CI realisations of 12-19 and 12-21 (module doc)
 MEASURED_CI = (0.889, 0.892)
-MEASURED_FULL = (0.903, 0.922)
+MEASURED_FULL = (0.903, 0.922)  # 0.897 / 0.920 at dt_max 2.95-3.05 ms on 2026-12-24 (test_coupling_nest_mps.py doc)
 
 
 ci, full = kind_fixtures("piston")

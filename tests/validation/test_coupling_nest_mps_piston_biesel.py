@@ -43,7 +43,7 @@ from _nest_flume import guard, kind_fixtures  # noqa: E402
 #: measured mean ratios H_mps / H_far (1 L, 2 L) over the nine CI realisations at dt_max 3.85-4.1 ms and the six
 #: FULL ones (module doc; the single runs at Courant 0.4 in test_coupling_nest_mps.py's module doc)
 MEASURED_CI = (0.943, 0.938)
-MEASURED_FULL = (0.955, 0.967)
+MEASURED_FULL = (0.955, 0.967)  # 0.939 / 0.967 at dt_max 2.95-3.05 ms on 2026-12-24 (test_coupling_nest_mps.py doc)
 
 
 ci, full = kind_fixtures("piston_biesel")
