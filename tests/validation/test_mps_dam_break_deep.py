@@ -27,9 +27,8 @@ D0, L, HEIGHT, TANK, TOP = 0.005, 1.0, 2.0, 4.0, 5.0
 T_END = 0.35
 
 
-@pytest.fixture(scope="module")
-def deep_run():
-    m = MPSModel(NearField.model_validate({
+def _scene() -> NearField:
+    return NearField.model_validate({
         "duration_s": T_END,
         "particle_spacing_m": D0,
         "domain": {"x_min_m": 0.0, "x_max_m": TANK, "z_min_m": 0.0, "z_max_m": TOP},
@@ -37,7 +36,12 @@ def deep_run():
         "walls": [{"box_m": [-0.2, 0.0, -0.2, TOP]}, {"box_m": [TANK, TANK + 0.2, -0.2, TOP]},
                   {"box_m": [-0.2, TANK + 0.2, -0.2, 0.0]}, {"box_m": [-0.2, TANK + 0.2, TOP, TOP + 0.2]}],
         "probe_interval_s": 0.05,
-    }))
+    })
+
+
+@pytest.fixture(scope="module")
+def deep_run():
+    m = MPSModel(_scene())
     packing = 0.0
     while m.t < m.t_end:
         m.step()  # a divergence raises Diverged: the test fails with its message
@@ -50,13 +54,8 @@ def deep_run():
 
 
 @pytest.mark.long
-def test_celerity_bound_sets_the_early_step():
-    m = MPSModel(NearField.model_validate({
-        "duration_s": T_END, "particle_spacing_m": D0,
-        "domain": {"x_min_m": 0.0, "x_max_m": TANK, "z_min_m": 0.0, "z_max_m": TOP},
-        "fluid_regions": [{"box_m": [0.0, L, 0.0, HEIGHT]}],
-        "walls": [{"box_m": [-0.2, 0.0, -0.2, TOP]}],
-    }))
+def test_celerity_bound_sets_the_early_step(deep_run):
+    m, _ = deep_run
     assert m.dt_max == pytest.approx(0.5 * D0 / np.sqrt(9.81 * HEIGHT), rel=1e-12)
 
 
