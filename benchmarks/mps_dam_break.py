@@ -106,13 +106,17 @@ def main(argv=None) -> None:
     ap.add_argument("--dt-max", type=float, nargs="+", default=None,
                     help="numerics.dt_max_s [s] (default: the model's): one value, or one per spacing")
     a = ap.parse_args(argv)
-    if len(a.sim_s) not in (1, len(a.spacings)):
-        ap.error("--sim-s: give one value or one per spacing")
-    if a.dt_max is not None and len(a.dt_max) not in (1, len(a.spacings)):
-        ap.error("--dt-max: give one value or one per spacing")
-    sims = a.sim_s * len(a.spacings) if len(a.sim_s) == 1 else a.sim_s
-    dts = [None] * len(a.spacings) if a.dt_max is None else (
-        a.dt_max * len(a.spacings) if len(a.dt_max) == 1 else a.dt_max)
+    n = len(a.spacings)
+
+    def per_spacing(option: str, values):
+        """One value for every spacing, or one per spacing (None: the model's default for each)."""
+        if values is None:
+            return [None] * n
+        if len(values) not in (1, n):
+            ap.error(f"{option}: give one value or one per spacing")
+        return values * n if len(values) == 1 else values
+
+    sims, dts = per_spacing("--sim-s", a.sim_s), per_spacing("--dt-max", a.dt_max)
     for d0, sim_s, dt_max in zip(a.spacings, sims, dts):
         run(d0, sim_s, a.courant, dt_max)
 
