@@ -23,7 +23,7 @@ Printed (pytest -s): per kind the stroke range and block-mean spread with and wi
 far the wall has walked at the end without it (mean U at the section times the duration, for the piston).
 
 The MPS part (``-m long``): the case's near field with active absorption on, driven by the drift-corrected
-flexible stroke for as many waves as affordable (``MPS_WAVES``); the absorption correction X_c (the
+flexible stroke for the whole case (80 s, 50 Tp); the absorption correction X_c (the
 wavemaker's ``x_corr``) is recorded every step and must stay inside the room left by the stroke.
 """
 
@@ -116,14 +116,16 @@ def test_drift_correction_keeps_wall_in_its_room_over_50_waves(case, sections, k
 
 
 # ------------------------------------------------------------------ inside the MPS: active absorption's X_c
-MPS_WAVES = 10  # near-field duration in nominal peak periods (~1 000 steps per second of simulated time)
+#: Block length for X_c's walk, as for the stroke's: the drift filter's cut-off period (8 Tp)
+WALK_BLOCK_S = 8 * TP
 
 
-def _recording_near_factory(record: list):
+def _recording_near_factory(record: list, models: list):
     from mps.model import MPSModel
 
     def factory(nf):
         m = MPSModel.from_options(nf)
+        models.append(m)
         plain_step = m.step
 
         def step():
@@ -139,68 +141,76 @@ def _recording_near_factory(record: list):
 
 @pytest.fixture(scope="module")
 def mps_absorption_run(case, tmp_path_factory):
-    """The case's near field (flexible wall, drift-corrected stroke, absorption on) for MPS_WAVES waves,
-    X_c recorded every step."""
+    """The case's whole near field (80 s, 50 Tp; flexible wall, drift-corrected stroke, absorption on), X_c
+    recorded every step."""
     pytest.importorskip("mps.model")
     from coupling.pipeline import run_nest
 
     out = tmp_path_factory.mktemp("absorb")
-    nf = case.near_field.model_copy(update={"duration_s": MPS_WAVES * TP, "snapshot_interval_s": None})
-    scene = case.model_copy(update={"near_field": nf})
+    nf = case.near_field.model_copy(update={"snapshot_interval_s": None})
+    # no checkpoint on the timer: the recording step below is a closure, which does not pickle
+    scene = case.model_copy(update={"near_field": nf,
+                                    "output": case.output.model_copy(update={"checkpoint_interval_min": None})})
     record: list = []
-    s = run_nest(scene, out, scene.model_dump_json(), progress=False, near_factory=_recording_near_factory(record))
+    models: list = []
+    s = run_nest(scene, out, scene.model_dump_json(), progress=False,
+                 near_factory=_recording_near_factory(record, models))
     assert s["diverged"] is None, s["diverged"]
     t, xc, uc = (np.array(c) for c in zip(*record))
     with xr.open_dataset(out / "stroke.nc") as st:
         X = np.stack([np.interp(t, st.time.values, st.X.values[:, k]) for k in range(st.sizes["layer"])], axis=1)
         h = float(st.attrs["h"])
-    full = case.near_field.duration_s
-    with xr.open_dataset(out / "far_field" / "sections.nc") as sec:
-        full_stroke = build_stroke(sec.load(), case.nest.section, case.nest.wavemaker,
-                                   wall_layers_for(case.near_field, h), T0, full, ramp_s=case.nest.ramp_s,
-                                   ramp_shape=case.nest.ramp_shape)
-    r = dict(t=t, xc=xc, total=X + xc[:, None], X=X, rate=float(np.polyfit(t, xc, 1)[0]), full=full,
-             full_lo=float(full_stroke.X.min()), full_hi=float(full_stroke.X.max()),
+    nb = int(np.searchsorted(t, t[0] + WALK_BLOCK_S))
+    blocks = np.array([xc[i:i + nb].mean() for i in range(0, len(t) - nb + 1, nb)])
+    r = dict(t=t, xc=xc, total=X + xc[:, None], X=X, rate=float(np.polyfit(t, xc, 1)[0]), blocks=blocks,
+             saturated=int(models[0].wavemaker.saturated_steps),
              # the mean of (eta_measured - eta_target) the rate stands for: u_c = -(eta_m - eta_t) sqrt(g/h)
              bias=-float(uc.mean()) / np.sqrt(9.81 / h), wall_s=s["wall_split_s"]["near_field"])
     wm = case.near_field.wavemaker
     tot = r["total"]
     print(f"mps absorption {t[-1]:.1f} s ({t[-1] / TP:.1f} Tp, {len(t)} steps, near wall {r['wall_s']:.0f} s): "
-          f"X_c {xc.min():+.4f} … {xc.max():+.4f} m (end {xc[-1]:+.4f}), rate {r['rate']:+.5f} m/s -> "
-          f"{r['rate'] * full:+.3f} m after the case's {full:g} s; "
+          f"X_c {xc.min():+.4f} … {xc.max():+.4f} m (end {xc[-1]:+.4f}), linear-fit rate {r['rate']:+.5f} m/s; "
+          f"means over {WALK_BLOCK_S:g} s blocks {' '.join(f'{b:+.4f}' for b in blocks)} m; "
           f"mean(eta_m - eta_target) = {r['bias'] * 1e3:+.2f} mm; stroke {X.min():+.4f} … {X.max():+.4f} m, "
-          f"stroke + X_c {tot.min():+.4f} … {tot.max():+.4f} m; full {full:g} s stroke {r['full_lo']:+.4f} … "
-          f"{r['full_hi']:+.4f} m; room -{wm.max_back_m} … +{wm.max_forward_m} m")
+          f"stroke + X_c {tot.min():+.4f} … {tot.max():+.4f} m; clipped steps {r['saturated']}; "
+          f"room -{wm.max_back_m} … +{wm.max_forward_m} m")
     return r
 
 
-#: measured (MPS_WAVES = 10, d0 = 0.02 m, 16 000 steps), before the leaky integrator of the absorption:
-#: X_c -0.0033 ... +0.0414 m, mean rate +0.0020 m/s (mean eta_m - eta_target = -0.40 mm in front of the paddle),
-#: stroke + X_c -0.032 ... +0.123 m.  With it (tau = 5 Tp, 2026-12-12, numba AMG):
-#: X_c -0.0039 ... +0.0307 m, rate +0.00036 m/s -> +0.029 m over the case's 80 s, stroke + X_c -0.049 ... +0.114 m
-#: Corrected gradient (2026-12-16): X_c -0.0538 ... +0.0274 m, rate -0.00109 m/s -> -0.087 m over 80 s (full
-#: stroke -0.094 ... +0.160 m, so -0.181 m at worst: inside the 0.25 m room of that day, now 0.35 m), stroke + X_c -0.092 ... +0.112 m
-RATE_GUARD_M_S = 0.004
+#: Measured history of this check.  Until 2026-12-24 it ran 10 Tp (16 s) and projected the linear-fit rate of X_c
+#: over the case's 80 s: before the leaky integrator of the absorption X_c -0.0033 ... +0.0414 m, rate +0.0020 m/s
+#: (-> +0.160 m, outside the room of that day); with it (tau = 5 Tp, 2026-12-12) X_c -0.0039 ... +0.0307 m, rate
+#: +0.00036 m/s (-> +0.029 m); corrected gradient (2026-12-16) X_c -0.0538 ... +0.0274 m, rate -0.00109 m/s
+#: (-> -0.087 m).  Re-run on 2026-12-24 (-m long, after the changes of 12-17 ... 12-24): X_c -0.1687 ... +0.0254 m
+#: (end +0.0124), rate -0.00494 m/s -> -0.396 m, which with the full stroke's -0.094 m left the 0.35 m room, and
+#: both tests failed.  But X_c is a leaky integral of a high-passed error (mps/wavemaker.py), bounded by its input
+#: times tau: a 16 s linear fit of one excursion that had come back to +0.012 m by the end is no walk, and its
+#: five-fold extrapolation no prediction.  So the check now runs the whole 80 s the case runs and tests what the
+#: projection stood for: the absorber never needs the clip at the room, and X_c's means over 8 Tp blocks (the
+#: same block as the stroke's walk above) stay inside the same 25 % of the room as the stroke's offset.
+#: Measured so (2026-12-24, `python -m pytest -m long -s -n0 tests/validation/test_coupling_drift.py -k mps_absorption`,
+#: 80 000 steps, 674 s of near field on two threads): X_c -0.1684 ... +0.0665 m (end +0.0585), linear-fit rate over
+#: the 80 s +0.00038 m/s, block means -0.047 / -0.067 / -0.006 / -0.008 / -0.021 / -0.041 m (bound 0.0875),
+#: stroke + X_c -0.191 ... +0.166 m, no clipped step.
 
 
 @pytest.mark.long
-def test_mps_absorption_correction_stays_in_the_room(case, mps_absorption_run):
-    """Over the MPS_WAVES simulated waves the paddle's displacement, stroke + X_c, stays inside
-    -max_back_m … +max_forward_m at every step and for every layer; the walk rate of X_c stays at the
-    measured level (guard: 2x the measured +0.0020 m/s)."""
+def test_mps_absorption_never_clipped_over_the_whole_case(case, mps_absorption_run):
+    """Over the case's whole near field (50 Tp) the paddle's displacement, stroke + X_c, stays inside
+    -max_back_m … +max_forward_m at every step and for every layer without the clip acting (the wavemaker
+    clips X_c at the room and counts the steps it did; a clipped step is an absorber that ran out of room)."""
     r = mps_absorption_run
     wm = case.near_field.wavemaker
+    assert r["t"][-1] >= case.near_field.duration_s - 0.01
     assert r["total"].min() >= -wm.max_back_m and r["total"].max() <= wm.max_forward_m
-    assert abs(r["rate"]) < RATE_GUARD_M_S
+    assert r["saturated"] == 0
 
 
 @pytest.mark.long
-def test_mps_absorption_walk_fits_the_room_over_the_whole_case(case, mps_absorption_run):
-    """The walk of X_c projected (its mean rate, linear fit) over the case's full near-field duration,
-    added to the full-duration stroke, stays inside the room.  (Missed before the absorption's leaky
-    integrator: +0.0020 m/s -> +0.160 m walk, 0.320 m > the 0.25 m room of that day; now +0.029 m, inside.)"""
+def test_mps_absorption_correction_does_not_walk(case, mps_absorption_run):
+    """X_c's means over consecutive 8 Tp blocks stay within 25 % of the room (the bound the stroke's block-mean
+    offset has above): the absorber swallows waves, it does not carry the paddle away."""
     r = mps_absorption_run
     wm = case.near_field.wavemaker
-    walk = r["rate"] * r["full"]
-    assert r["full_lo"] + min(walk, 0.0) >= -wm.max_back_m
-    assert r["full_hi"] + max(walk, 0.0) <= wm.max_forward_m
+    assert len(r["blocks"]) >= 5
+    assert np.abs(r["blocks"]).max() <= 0.25 * min(wm.max_back_m, wm.max_forward_m)
