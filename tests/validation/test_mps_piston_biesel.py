@@ -76,6 +76,24 @@ With the PPE tolerance 1e-5 (the default since 2026-12-22, mps/linsolve.py; yet 
 0.976 / 0.851 / 0.978 by the top particle (mean 0.935) and 1.058 / 0.854 / 0.951 by the column gauge (mean 0.954:
 inside 5 %, by 0.4 %); MEASURED and MEASURED_COLUMN hold these, so the column target is an ordinary test again and the
 top-particle one a strict xfail.  Over the nine runs of the three realisations: column 0.960, top particle 0.938.
+
+Long-wave settings (2026-12-24, ``LONG_WAVE``: r_e 3.5 d0 and the surface pressure half a spacing out, what README
+"Choosing settings" recommends for long waves; ``python benchmarks/mps_standing_wave_study.py --biesel KH R --set
+numerics.re_density=3.5 --set numerics.re_laplacian=3.5 --set pressure.surface_pressure=half_spacing --set
+numerics.dt_max_s=DT``, one thread, DT = 1 / 0.95 / 1.05 ms).  Ratio at 1 L, top particle (column gauge):
+
+    kh   h/d0  dt_max 1 ms      0.95 ms          1.05 ms          mean of three    H(1.5 L)/H(0.5 L)
+    0.5  20    0.930 (0.938)    0.942 (0.954)    0.923 (0.928)    0.932 (0.940)    0.956-0.970
+    0.5  30    0.956 (0.969)    0.977 (0.988)    0.956 (0.956)    0.963 (0.971)    0.946-0.972
+    1.0  20    0.933 (0.949)    0.931 (0.948)    0.943 (0.947)    0.936 (0.948)    0.954-0.964
+    1.0  30    0.954 (0.956)    0.943 (0.950)    0.949 (0.940)    0.949 (0.949)    0.991-1.002
+
+against the defaults' 0.882 (0.856) at kh 0.5 and 0.920 (0.886) at kh 1, h/d0 20, and 0.916 (0.945) at kh 0.5, h/d0 30.
+So with these settings and H = 3 d0 (h/d0 30) kh 0.5 is inside 5 % and kh 1 on its edge (-5.1 %, missed by 0.1 %).
+At kh 1, h/d0 30 the wave keeps its height from 0.5 L to 1.5 L: the 5 % is made at the paddle, not on the way (at
+h/d0 20 both lose, ~4 % per wavelength).  kh 2 stays with the defaults (long-wave settings there: mean 0.890, column
+0.904, mps/README.md "Surface pressure half a spacing out").  The -m long cases are these: one run at 1 ms at h/d0 20,
+the three realisations at h/d0 30 (~25 min for the three at kh 0.5 on one thread, ~8 min at kh 1).
 """
 
 from __future__ import annotations
@@ -173,12 +191,36 @@ MEASURED_COLUMN: dict[tuple[float, int], float] = {(1.0, 10): 0.998, (1.0, 15): 
                                                     (0.5, 30): 0.945, (2.0, 15): 0.954}
 
 
+#: The settings README "Choosing settings" recommends for a long near field of long waves (mps/README.md "Surface
+#: pressure half a spacing out"): r_e = 3.5 d0 for the number density and the Laplacian, the surface pressure half a
+#: spacing out.  Its cases (``-m long``) are the defaults' flumes with these overrides.
+LONG_WAVE = {"numerics": {"re_density": 3.5, "re_laplacian": 3.5}, "pressure": {"surface_pressure": "half_spacing"}}
+VARIANTS = {"defaults": {}, "long_wave": LONG_WAVE}
+# (kh, h/d0) -> ratio at 1 L with LONG_WAVE, one run at dt_max 1 ms (-m long), surface and column gauge: see the
+# module docstring, "Long-wave settings"
+MEASURED_LONG_WAVE: dict[tuple[float, int], float] = {(0.5, 20): 0.930, (0.5, 30): 0.963,
+                                                       (1.0, 20): 0.933, (1.0, 30): 0.949}
+MEASURED_COLUMN_LONG_WAVE: dict[tuple[float, int], float] = {(0.5, 20): 0.938, (0.5, 30): 0.971,
+                                                              (1.0, 20): 0.949, (1.0, 30): 0.949}
+#: the long-wave cases at h/d0 = 30 carry the verdict and run three realisations (judged by their mean, as the CI case)
+REALISATIONS_DT_MAX_LONG_WAVE: dict[tuple[float, int], tuple[float, ...]] = {(0.5, 30): (1e-3, 0.95e-3, 1.05e-3),
+                                                                             (1.0, 30): (1e-3, 0.95e-3, 1.05e-3)}
+
+
+def _measured(gauge: str, variant: str) -> dict[tuple[float, int], float]:
+    return {("surface", "defaults"): MEASURED, ("column", "defaults"): MEASURED_COLUMN,
+            ("surface", "long_wave"): MEASURED_LONG_WAVE, ("column", "long_wave"): MEASURED_COLUMN_LONG_WAVE}[
+        (gauge, variant)]
+
+
 def window(wave: Wave, x: float) -> tuple[float, float]:
     t0 = RAMP_PERIODS * wave.T + x / wave.cg + 0.5 * wave.T
     return t0, t0 + 2 * wave.T
 
 
-def simulate(kh: float, R: int, tmpdir: str, dt_max_s: float = 1e-3):
+def simulate(kh: float, R: int, tmpdir: str, dt_max_s: float = 1e-3, settings: dict | None = None):
+    """One run of the flume at (kh, h/d0 = R) with the near-field overrides ``settings`` (nested, e.g.
+    LONG_WAVE): (ratio at 1 L by the surface gauge, H(1.5 L)/H(0.5 L), ratio at 1 L by the column gauge)."""
     w = Wave(kh, H_DEPTH)
     w.check()
     d0 = H_DEPTH / R
@@ -188,6 +230,11 @@ def simulate(kh: float, R: int, tmpdir: str, dt_max_s: float = 1e-3):
     piston_stroke(stroke, w, S, dur + w.T, ramp_periods=RAMP_PERIODS)
     xg = [f * w.L for f in GAUGES_L]
     opt = flume(w, d0, dur, stroke, xg, x_toe=X_TOE_L[kh] * w.L, dt_max_s=dt_max_s, column_gauges=True)
+    if settings:
+        d = opt.model_dump(mode="json", exclude_unset=True)
+        for key, sub in settings.items():
+            d[key] = {**d.get(key, {}), **sub}
+        opt = type(opt).model_validate(d)
     ds, steps, wall, m = run(opt)
     t = ds.time.values
     HS = {f: fit_height(t, ds[f"g{j}"].values, w.omega, *window(w, x)) / S
@@ -197,7 +244,7 @@ def simulate(kh: float, R: int, tmpdir: str, dt_max_s: float = 1e-3):
     ratio = HS[1.0] / w.HS
     damping = HS[1.5] / HS[0.5]
     ratio_column = HC[1.0] / w.HS
-    print(f"\nbiesel kh={kh:.2f} h/d0={R} dt_max={dt_max_s * 1e3:.3f} ms: H/S at 1 L = {HS[1.0]:.3f} (Biesel {w.HS:.3f}), ratio {ratio:.3f} "
+    print(f"\nbiesel kh={kh:.2f} h/d0={R}{' ' + str(settings) if settings else ''} dt_max={dt_max_s * 1e3:.3f} ms: H/S at 1 L = {HS[1.0]:.3f} (Biesel {w.HS:.3f}), ratio {ratio:.3f} "
           f"(error {100 * (ratio - 1):+.1f} %); H/S at 0.5 L {HS[0.5]:.3f}, 1.5 L {HS[1.5]:.3f}: "
           f"H(1.5L)/H(0.5L) = {damping:.3f}; column gauges 0.5 / 1 / 1.5 L: "
           f"{' / '.join(f'{HC[f] / w.HS:.3f}' for f in GAUGES_L)} of Biesel; "
@@ -222,7 +269,7 @@ def test_stroke_file_follows_the_contract(tmp_path):
     assert abs(X[-1]) < 1e-12  # the paddle ends where it started
 
 
-_RESULTS: dict[tuple[float, int], tuple[float, float, float]] = {}  # one run per case serves every test of it
+_RESULTS: dict[tuple[float, int, str], tuple[float, float, float]] = {}  # one run per case serves every test of it
 
 
 #: realisations per case: dt_max values [s].  The CI case runs three and is judged by their mean: at H = 1.5 d0 one
@@ -236,65 +283,73 @@ _RESULTS: dict[tuple[float, int], tuple[float, float, float]] = {}  # one run pe
 REALISATIONS_DT_MAX: dict[tuple[float, int], tuple[float, ...]] = {(2.0, 15): (0.90e-3, 0.925e-3, 0.95e-3)}
 
 
-def _check(kh, R, tmp_path_factory):
-    if (kh, R) not in _RESULTS:
-        runs = [simulate(kh, R, str(tmp_path_factory.mktemp(f"biesel_{kh}_{R}")), dt)
-                for dt in REALISATIONS_DT_MAX.get((kh, R), (1e-3,))]
-        _RESULTS[(kh, R)] = tuple(float(np.mean(v)) for v in zip(*runs))
+def _check(kh, R, tmp_path_factory, variant="defaults"):
+    key = (kh, R, variant)
+    if key not in _RESULTS:
+        dts = (REALISATIONS_DT_MAX if variant == "defaults" else REALISATIONS_DT_MAX_LONG_WAVE).get((kh, R), (1e-3,))
+        runs = [simulate(kh, R, str(tmp_path_factory.mktemp(f"biesel_{kh}_{R}_{variant}")), dt, VARIANTS[variant])
+                for dt in dts]
+        _RESULTS[key] = tuple(float(np.mean(v)) for v in zip(*runs))
         if len(runs) > 1:
-            print(f"biesel kh={kh:.2f} h/d0={R}: mean of {len(runs)} realisations: ratio {_RESULTS[(kh, R)][0]:.3f} "
-                  f"({', '.join(f'{r[0]:.3f}' for r in runs)}), H(1.5L)/H(0.5L) {_RESULTS[(kh, R)][1]:.3f}; "
-                  f"column gauge {_RESULTS[(kh, R)][2]:.3f} ({', '.join(f'{r[2]:.3f}' for r in runs)})")
-    ratio, damping, _ = _RESULTS[(kh, R)]
+            print(f"biesel kh={kh:.2f} h/d0={R}: mean of {len(runs)} realisations: ratio {_RESULTS[key][0]:.3f} "
+                  f"({', '.join(f'{r[0]:.3f}' for r in runs)}), H(1.5L)/H(0.5L) {_RESULTS[key][1]:.3f}; "
+                  f"column gauge {_RESULTS[key][2]:.3f} ({', '.join(f'{r[2]:.3f}' for r in runs)})")
+    ratio, damping, _ = _RESULTS[key]
     assert np.isfinite(ratio) and 0.0 < damping < 1.5
     return ratio
 
 
-def _ratio(kh, R, gauge, tmp_path_factory):
+def _ratio(kh, R, gauge, tmp_path_factory, variant="defaults"):
     """The case's mean ratio at 1 L read by the surface gauge g1 or the column gauge c1."""
-    _check(kh, R, tmp_path_factory)
-    return _RESULTS[(kh, R)][0 if gauge == "surface" else 2]
+    _check(kh, R, tmp_path_factory, variant)
+    return _RESULTS[(kh, R, variant)][0 if gauge == "surface" else 2]
 
 
-def _xfail_if_missed(kh, R, measured=None):
-    m = (MEASURED if measured is None else measured).get((kh, R))
+def _xfail_if_missed(kh, R, measured):
+    m = measured.get((kh, R))
     if m is not None and abs(m - 1) > TARGET:
         return [pytest.mark.xfail(strict=True, reason=f"measured ratio {m:.3f} at h/d0 = {R}: "
                                                       f"the 5 % target is missed")]
     return []
 
 
-# CI: the cheapest case (short waves, small flume).  Long: kh = 0.5 at h/d0 = 10, 15, 20 and 30, kh = 1 at 10, 15 and 20.
+# CI: the cheapest case (short waves, small flume).  Long: kh = 0.5 at h/d0 = 10, 15, 20 and 30, kh = 1 at 10, 15 and
+# 20; with the long-wave settings kh = 0.5 and 1 at h/d0 = 20 and 30.
 CI_CASES = [(2.0, 15)]
-LONG_CASES = [(0.5, 10), (0.5, 15), (0.5, 20), (0.5, 30), (1.0, 10), (1.0, 15), (1.0, 20)]  # (0.5, 30): ~32 min
+LONG_CASES = [(0.5, 10), (0.5, 15), (0.5, 20), (0.5, 30), (1.0, 10), (1.0, 15), (1.0, 20)]  # (0.5, 30): ~9-12 min
+LONG_WAVE_CASES = [(0.5, 20), (0.5, 30), (1.0, 20), (1.0, 30)]
 
 
-def _params(cases, long: bool, target: bool):
-    """Parameters (kh, R, gauge): both gauges; a column case only where it has been measured, a guard only where
-    the gauge's level is; targets xfail(strict) where the measured level misses."""
+def _params(cases, long: bool, target: bool, variant: str = "defaults"):
+    """Parameters (kh, R, gauge, variant): both gauges; a column case only where it has been measured, a guard only
+    where the gauge's level is; targets xfail(strict) where the measured level misses."""
     out = []
-    for gauge, measured in (("surface", MEASURED), ("column", MEASURED_COLUMN)):
+    for gauge in ("surface", "column"):
+        measured = _measured(gauge, variant)
         for kh, R in cases:
             if (kh, R) not in measured and (gauge == "column" or not target):
                 continue
             marks = (_xfail_if_missed(kh, R, measured) if target else []) + ([pytest.mark.long] if long else [])
-            out.append(pytest.param(kh, R, gauge, marks=marks, id=f"kh{kh}-R{R}-{gauge}"))
+            suffix = "" if variant == "defaults" else f"-{variant}"
+            out.append(pytest.param(kh, R, gauge, variant, marks=marks, id=f"kh{kh}-R{R}-{gauge}{suffix}"))
     return out
 
 
-@pytest.mark.parametrize("kh, R, gauge", _params(CI_CASES, long=False, target=True))
-def test_piston_height_equals_biesel_ci(kh, R, gauge, tmp_path_factory):
-    assert _ratio(kh, R, gauge, tmp_path_factory) == pytest.approx(1.0, abs=TARGET)
+@pytest.mark.parametrize("kh, R, gauge, variant", _params(CI_CASES, long=False, target=True))
+def test_piston_height_equals_biesel_ci(kh, R, gauge, variant, tmp_path_factory):
+    assert _ratio(kh, R, gauge, tmp_path_factory, variant) == pytest.approx(1.0, abs=TARGET)
 
 
-@pytest.mark.parametrize("kh, R, gauge", _params(LONG_CASES, long=True, target=True))
-def test_piston_height_equals_biesel(kh, R, gauge, tmp_path_factory):
-    assert _ratio(kh, R, gauge, tmp_path_factory) == pytest.approx(1.0, abs=TARGET)
+@pytest.mark.parametrize("kh, R, gauge, variant", _params(LONG_CASES, long=True, target=True)
+                         + _params(LONG_WAVE_CASES, long=True, target=True, variant="long_wave"))
+def test_piston_height_equals_biesel(kh, R, gauge, variant, tmp_path_factory):
+    assert _ratio(kh, R, gauge, tmp_path_factory, variant) == pytest.approx(1.0, abs=TARGET)
 
 
-@pytest.mark.parametrize("kh, R, gauge", _params(CI_CASES, long=False, target=False)
-                         + _params(LONG_CASES, long=True, target=False))
-def test_piston_height_guard(kh, R, gauge, tmp_path_factory):
+@pytest.mark.parametrize("kh, R, gauge, variant", _params(CI_CASES, long=False, target=False)
+                         + _params(LONG_CASES, long=True, target=False)
+                         + _params(LONG_WAVE_CASES, long=True, target=False, variant="long_wave"))
+def test_piston_height_guard(kh, R, gauge, variant, tmp_path_factory):
     """Regression guard at the measured level (the target test above is xfail where it is missed)."""
-    level = (MEASURED if gauge == "surface" else MEASURED_COLUMN)[(kh, R)]
-    assert _ratio(kh, R, gauge, tmp_path_factory) == pytest.approx(level, abs=GUARD_MARGIN)
+    level = _measured(gauge, variant)[(kh, R)]
+    assert _ratio(kh, R, gauge, tmp_path_factory, variant) == pytest.approx(level, abs=GUARD_MARGIN)
