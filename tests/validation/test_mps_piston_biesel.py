@@ -94,6 +94,16 @@ At kh 1, h/d0 30 the wave keeps its height from 0.5 L to 1.5 L: the 5 % is made 
 h/d0 20 both lose, ~4 % per wavelength).  kh 2 stays with the defaults (long-wave settings there: mean 0.890, column
 0.904, mps/README.md "Surface pressure half a spacing out").  The -m long cases are these: one run at 1 ms at h/d0 20,
 the three realisations at h/d0 30 (~25 min for the three at kh 0.5 on one thread, ~8 min at kh 1).
+
+Where the kh 1 deficit is made (same day, long-wave settings, dt_max 1 ms, one run each, /tmp scripts around this
+module): not in the piston's evanescent near field.  A flexible wall moving with the exact progressive-wave profile,
+X(z, t) = (H/2) cosh k(z + h) / sinh kh sin(omega t) (no evanescent modes; stroke.nc of one layer per particle row),
+makes H/H_target 0.958 / 0.948 / 0.903 at 0.5 / 1 / 1.5 L at h/d0 20 and 0.961 / 0.941 / 0.945 at h/d0 30 (top
+particle; column gauge 0.961 / 0.949 / 0.920 and 0.948 / 0.949 / 0.953), against 0.905 / 0.938 / 0.886 and 0.943 / 0.950
+/ 0.948 for a uniform wall of the same multi-layer file with Biesel's stroke: the same ~5 % at 1 L.  Nor a gap at the
+retreating paddle: no particle within 2 d0 of its face and 3 d0 below the surface is ever flagged free surface.  Seen
+on the way: those particles sit at n/n0 1.13-1.16 throughout (the fixed bed's 0.996, the interior's 1.001), almost
+the same with the paddle forward and back (1.157 / 1.152), so a static squeeze, not a lost stroke.  Not isolated.
 """
 
 from __future__ import annotations
