@@ -103,7 +103,13 @@ particle; column gauge 0.961 / 0.949 / 0.920 and 0.948 / 0.949 / 0.953), against
 / 0.948 for a uniform wall of the same multi-layer file with Biesel's stroke: the same ~5 % at 1 L.  Nor a gap at the
 retreating paddle: no particle within 2 d0 of its face and 3 d0 below the surface is ever flagged free surface.  Seen
 on the way: those particles sit at n/n0 1.13-1.16 throughout (the fixed bed's 0.996, the interior's 1.001), almost
-the same with the paddle forward and back (1.157 / 1.152), so a static squeeze, not a lost stroke.  Not isolated.
+the same with the paddle forward and back (1.157 / 1.152), so a static squeeze, not a lost stroke.  And with the
+paddle standing still (1.138), which found the cause (README "Known limits", the paddle's back face): with the
+paddle's particles classed by their depth from its water side (a prototype, not in mps/ yet) kh 1, h/d0 20 with the
+long-wave settings reads 0.977 / 0.952 / 0.989 (column 1.014 / 0.975 / 0.981; means 0.973 / 0.990) against
+0.936 / 0.948, with the defaults 0.951 (0.907) against 0.920 (0.886), kh 0.5, h/d0 15 0.916 (0.896) against
+0.843 (0.812); kh 2, h/d0 15 0.898 / 0.902 / 0.974 (column 0.929 / 0.914 / 1.050), mean 0.925 (0.964) against
+0.935 (0.954), inside the scatter.
 """
 
 from __future__ import annotations
