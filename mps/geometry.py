@@ -187,7 +187,12 @@ def build_particles(opt: NearField) -> Particles:
     if in_wall.any():
         depth[in_wall], _ = cKDTree(pts[(~in_solid & in_dom) | in_paddle]).query(pts[in_wall])
     if in_paddle.any():
-        depth[in_paddle], _ = cKDTree(pts[~in_solid & in_dom]).query(pts[in_paddle])
+        # the paddle from its water side only (water at +x, as mps/wavemaker.py assumes): the empty room behind it is
+        # where it moves, not where water is.  Measured to all open points, its back face was surface wall in the
+        # PPE, taken for free surface (p = 0), and the block pulled the face pressure ~12 % below hydrostatic
+        # (README "Known limits", 2026-12-24)
+        x_face = max(r.bounds()[1] for r in paddle)
+        depth[in_paddle], _ = cKDTree(pts[~in_solid & in_dom & (pts[:, 0] > x_face)]).query(pts[in_paddle])
     surface = (in_wall | in_paddle) & (depth < opt.numerics.re_density * d0 * (1 - 1e-9))
     dummy = (in_wall | in_paddle) & ~surface & (depth <= nl * d0 * (1 + 1e-9))
     surface |= in_block & (block_col < n_wall_cols)

@@ -218,7 +218,9 @@ class MovingWall:
         return float(P.z[sel].max() + 0.5 * d0 - self.swl) if sel.any() else -self.depth
 
     def _indices(self, P):
-        if not np.array_equal(P.pid[self.idx], self.pid):
+        """The paddle's particles' positions in P, found again by their ids when P was re-sorted or shortened (an
+        outflow's removal moves the dummies, which are stored last, below a cached index)."""
+        if (self.idx.size and self.idx.max() >= P.n) or not np.array_equal(P.pid[self.idx], self.pid):
             pos = np.empty(P.pid.max() + 1, np.int64)
             pos[P.pid] = np.arange(P.n)
             self.idx = pos[self.pid]

@@ -161,6 +161,43 @@ def test_bed_under_a_thick_paddle_is_wall_not_dummy():
     assert under.sum() == 10 and np.all(P.kind[under] == WALL)  # the top two bed rows under 5 paddle columns
 
 
+def test_paddle_is_surface_wall_on_its_water_side_only():
+    """The room behind the paddle is where it moves, not where water is: only the paddle's columns within r_e of
+    its water-side face are surface wall (in the PPE); the columns behind are dummies.  (Until 2026-12-24 its back
+    face was surface wall too, taken for free surface, and the block pulled the face pressure below hydrostatic.)"""
+    from mps.geometry import build_particles
+    from mps.kernels.kinds import DUMMY, WALL
+
+    d0 = 0.01
+    opt = NearField.model_validate(dict(
+        duration_s=0.1, particle_spacing_m=d0,
+        domain=dict(x_min_m=-0.2, x_max_m=0.5, z_min_m=-0.06, z_max_m=0.3),
+        fluid_regions=[dict(box_m=[0.0, 0.5, 0.0, 0.1])],
+        walls=[dict(box_m=[-0.3, 0.6, -0.06, 0.0])],
+        wavemaker=dict(region=dict(box_m=[-0.06, 0.0, 0.0, 0.3]), still_water_level_m=0.1, max_back_m=0.1,
+                       max_forward_m=0.05)))
+    P = build_particles(opt)
+    pad = P.moving == 1
+    depth = -P.x[pad]  # from the face at x = 0
+    re = opt.numerics.re_density * d0
+    assert np.all(P.kind[pad][depth < re] == WALL)
+    assert np.all(P.kind[pad][depth > re] == DUMMY) and np.any(depth > re)
+
+
+def test_paddle_found_again_after_the_array_shrinks(tmp_path):
+    """The wavemaker caches its particles' positions; when removals shorten the arrays below a cached index (the
+    paddle's dummies are stored last), it finds them again by id."""
+    m = _model(tmp_path, absorption=False)
+    wm = m.wavemaker
+    P = m.particles
+    ids = np.sort(wm.pid)
+    keep = np.flatnonzero(P.kind == FLUID)[5:]  # drop five fluid particles, stored before the paddle
+    keep = np.concatenate([keep, np.flatnonzero(P.kind != FLUID)])
+    P.permute(np.sort(keep))
+    idx = wm._indices(P)
+    assert np.array_equal(np.sort(P.pid[idx]), ids)
+
+
 @pytest.mark.parametrize("x, warned", [(0.06, True), (0.075, False), (-0.2, False)])
 def test_gauge_inside_the_paddles_reach_is_warned(x, warned):
     """A surface gauge the paddle can stand over (face at rest 0 + 0.05 m of room + d0) reads dry there."""

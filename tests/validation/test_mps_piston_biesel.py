@@ -105,7 +105,7 @@ retreating paddle: no particle within 2 d0 of its face and 3 d0 below the surfac
 on the way: those particles sit at n/n0 1.13-1.16 throughout (the fixed bed's 0.996, the interior's 1.001), almost
 the same with the paddle forward and back (1.157 / 1.152), so a static squeeze, not a lost stroke.  And with the
 paddle standing still (1.138), which found the cause (README "Known limits", the paddle's back face): with the
-paddle's particles classed by their depth from its water side (a prototype, not in mps/ yet) kh 1, h/d0 20 with the
+paddle's particles classed by their depth from its water side (mps/geometry.py since 2026-12-24 late) kh 1, h/d0 20 with the
 long-wave settings reads 0.977 / 0.952 / 0.989 (column 1.014 / 0.975 / 0.981; means 0.973 / 0.990) against
 0.936 / 0.948, with the defaults 0.951 (0.907) against 0.920 (0.886), kh 0.5, h/d0 15 0.916 (0.896) against
 0.843 (0.812); kh 2, h/d0 15 0.898 / 0.902 / 0.974 (column 0.929 / 0.914 / 1.050), mean 0.925 (0.964) against
@@ -197,14 +197,18 @@ TARGET = 0.05
 # 0.953, 0.897 / 0.872: (0.5, 10) and (1.0, 10) traded places (met -> missed and missed -> met), the rest miss in
 # both; H = 1 d0 at h/d0 10, where one realisation scatters most.  (0.5, 30) the same afternoon (one thread, alone
 # on its core, 737 s): 0.916 (-8.4 %; 12-19: 0.958, met), H(1.5 L)/H(0.5 L) 0.940, column gauge 0.945 -- missed now.
-MEASURED: dict[tuple[float, int], float] = {(0.5, 10): 0.833, (0.5, 15): 0.843, (0.5, 20): 0.882, (0.5, 30): 0.916,
-                                             (1.0, 10): 1.011, (1.0, 15): 0.871, (1.0, 20): 0.920,
-                                             (2.0, 15): 0.935}
+# After the paddle fix (2026-12-24 late, README "Known limits": the paddle classed from its water side) re-measured so far:
+# (2.0, 15) 0.898 / 0.902 / 0.974 at dt_max 0.90 / 0.925 / 0.95 ms, mean 0.925 (column 0.929 / 0.914 / 1.050, mean 0.964);
+# (1.0, 20) 0.951 (column 0.907); (0.5, 15) 0.916 (0.896); long-wave (1.0, 20) 0.977 (1.014).  The other levels are of
+# before the fix (to be re-measured with -m long).
+MEASURED: dict[tuple[float, int], float] = {(0.5, 10): 0.833, (0.5, 15): 0.916, (0.5, 20): 0.882, (0.5, 30): 0.916,
+                                             (1.0, 10): 1.011, (1.0, 15): 0.871, (1.0, 20): 0.951,
+                                             (2.0, 15): 0.925}
 GUARD_MARGIN = 0.10
 # (kh, h/d0) -> the same runs' ratio at 1 L read by the column gauge c1 (module docstring, "Column gauges")
-MEASURED_COLUMN: dict[tuple[float, int], float] = {(1.0, 10): 0.998, (1.0, 15): 0.859, (1.0, 20): 0.886,
-                                                    (0.5, 10): 0.834, (0.5, 15): 0.812, (0.5, 20): 0.856,
-                                                    (0.5, 30): 0.945, (2.0, 15): 0.954}
+MEASURED_COLUMN: dict[tuple[float, int], float] = {(1.0, 10): 0.998, (1.0, 15): 0.859, (1.0, 20): 0.907,
+                                                    (0.5, 10): 0.834, (0.5, 15): 0.896, (0.5, 20): 0.856,
+                                                    (0.5, 30): 0.945, (2.0, 15): 0.964}
 
 
 #: The settings README "Choosing settings" recommends for a long near field of long waves (mps/README.md "Surface
@@ -215,9 +219,9 @@ VARIANTS = {"defaults": {}, "long_wave": LONG_WAVE}
 # (kh, h/d0) -> ratio at 1 L with LONG_WAVE, one run at dt_max 1 ms (-m long), surface and column gauge: see the
 # module docstring, "Long-wave settings"
 MEASURED_LONG_WAVE: dict[tuple[float, int], float] = {(0.5, 20): 0.930, (0.5, 30): 0.963,
-                                                       (1.0, 20): 0.933, (1.0, 30): 0.949}
+                                                       (1.0, 20): 0.977, (1.0, 30): 0.949}
 MEASURED_COLUMN_LONG_WAVE: dict[tuple[float, int], float] = {(0.5, 20): 0.938, (0.5, 30): 0.971,
-                                                              (1.0, 20): 0.949, (1.0, 30): 0.949}
+                                                              (1.0, 20): 1.014, (1.0, 30): 0.949}
 #: the long-wave cases at h/d0 = 30 carry the verdict and run three realisations (judged by their mean, as the CI case)
 REALISATIONS_DT_MAX_LONG_WAVE: dict[tuple[float, int], tuple[float, ...]] = {(0.5, 30): (1e-3, 0.95e-3, 1.05e-3),
                                                                              (1.0, 30): (1e-3, 0.95e-3, 1.05e-3)}
