@@ -249,7 +249,7 @@ class MPSModel:
             self.dt_max = min(self.dt_max, SURFACE_WAVE_FRACTION * 2.0 * np.sqrt(np.pi * d0 / g))
         # H0: the initial water's height range (the celerity bound and the tension floor)
         fz = P.z[P.kind == FLUID]
-        self.h0 = float(fz.max() - fz.min()) + d0
+        self.h0 = float(fz.max() - fz.min()) + d0 if fz.size else d0
         # the long-wave celerity bound dt <= c d0 / sqrt(g H0) (numerics.celerity_courant, mps/README.md
         # "Time step: the celerity bound"): a deep, violent body of water (the 1 m x 2 m dam break at d0 = 5 mm,
         # H0 = 400 d0) is wrecked within its first 0.1-0.3 s at dt = 0.73-1 ms, before its particles are fast
