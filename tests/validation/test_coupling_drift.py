@@ -66,13 +66,16 @@ def sections(case):
     return m.outputs()["sections.nc"].load()
 
 
+def _means_over_blocks(X, nb: int):
+    """Means of X (samples first) over consecutive whole blocks of nb samples: (block, ...)."""
+    return np.array([X[i:i + nb].mean(axis=0) for i in range(0, X.shape[0] - nb + 1, nb)])
+
+
 def _block_means(st):
     """Means of X over consecutive whole blocks of T_d (8 Tp) per layer: (block, layer)."""
     dt = float(st.attrs["dt_s"])
     Td = float(st.attrs["drift_period_s"]) or 8 * float(st.attrs["peak_period_s"])
-    nb = int(round(Td / dt))
-    X = st.X.values
-    return np.array([X[i:i + nb].mean(axis=0) for i in range(0, X.shape[0] - nb + 1, nb)])
+    return _means_over_blocks(st.X.values, int(round(Td / dt)))
 
 
 def _strokes(case, sections, kind):
@@ -161,7 +164,7 @@ def mps_absorption_run(case, tmp_path_factory):
         X = np.stack([np.interp(t, st.time.values, st.X.values[:, k]) for k in range(st.sizes["layer"])], axis=1)
         h = float(st.attrs["h"])
     nb = int(np.searchsorted(t, t[0] + WALK_BLOCK_S))
-    blocks = np.array([xc[i:i + nb].mean() for i in range(0, len(t) - nb + 1, nb)])
+    blocks = _means_over_blocks(xc, nb)
     r = dict(t=t, xc=xc, total=X + xc[:, None], X=X, rate=float(np.polyfit(t, xc, 1)[0]), blocks=blocks,
              saturated=int(models[0].wavemaker.saturated_steps),
              # the mean of (eta_measured - eta_target) the rate stands for: u_c = -(eta_m - eta_t) sqrt(g/h)
