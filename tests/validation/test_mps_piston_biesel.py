@@ -110,6 +110,34 @@ long-wave settings reads 0.977 / 0.952 / 0.989 (column 1.014 / 0.975 / 0.981; me
 0.936 / 0.948, with the defaults 0.951 (0.907) against 0.920 (0.886), kh 0.5, h/d0 15 0.916 (0.896) against
 0.843 (0.812); kh 2, h/d0 15 0.898 / 0.902 / 0.974 (column 0.929 / 0.914 / 1.050), mean 0.925 (0.964) against
 0.935 (0.954), inside the scatter.
+
+After the paddle fix (2026-12-24 evening, 887c7af; ``python -m pytest -m long -rA`` and the study script for the
+cases pytest shows no output of, one thread each: the same bits).  Ratio at 1 L, top particle (column gauge);
+h/d0 30 with the long-wave settings and kh 2 are means of three realisations:
+
+    kh   h/d0  defaults         before the fix    long-wave settings   before the fix
+    0.5  10    0.858 (0.836)    0.833 (0.834)
+    0.5  15    0.916 (0.896)    0.843 (0.812)
+    0.5  20    0.909 (0.912)    0.882 (0.856)     0.946 (0.940)        0.930 (0.938)
+    0.5  30    0.956 (0.950)    0.916 (0.945)     0.966 (0.967)        0.963 (0.971)
+    1.0  10    0.863 (0.891)    1.011 (0.998)
+    1.0  15    0.997 (1.045)    0.871 (0.859)
+    1.0  20    0.951 (0.907)    0.920 (0.886)     0.977 (1.014)        0.936 (0.948)
+    1.0  30                                       0.996 (1.003)        0.949 (0.949)
+    2.0  15    0.925 (0.964)    0.935 (0.954)
+    2.0  30    0.985 (1.001)                      0.989 (1.016)
+
+The three long-wave realisations at h/d0 30: kh 0.5 0.977 / 0.955 / 0.964 (column 0.971 / 0.966 / 0.963), kh 1
+0.989 / 0.991 / 1.007 (0.991 / 1.003 / 1.015) at dt_max 1 / 0.95 / 1.05 ms; H(1.5 L)/H(0.5 L) 0.961 and 0.993.
+kh 2 at h/d0 30 (added then, ``--biesel 2 30 --set numerics.dt_max_s=DT`` at DT = 0.90 / 0.925 / 0.95 ms, ~70 s a
+run): defaults 1.008 / 0.978 / 0.967 (column 1.000 / 1.010 / 0.994), long-wave settings 1.011 / 0.982 / 0.973
+(1.023 / 1.053 / 0.971); H(1.5 L)/H(0.5 L) 1.02 in both.  So at H = 3 d0 (h/d0 30) with the long-wave settings
+the piston makes Biesel's height within 5 % at kh 0.5, 1 and 2, by both gauges (kh 0.5 by 3.4 %, the closest to
+the edge); with the defaults kh 2 and kh 0.5 (surface 0.956, column 0.950: on the edge) too.  At h/d0 15 (H = 1.5
+d0) the kh 2 top-particle gauge stays 7.5 % low (the column gauge 3.6 %).  With the
+defaults 13 of the 16 readings came closer to Biesel (mean |error| 0.104 -> 0.082; at H = 1 d0, h/d0 10, one
+realisation scatters by +-0.1, and kh 1 h/d0 10 / 15 traded places once more); they meet 5 % at kh 0.5 h/d0 30
+(surface) and kh 1 h/d0 15 (both).
 """
 
 from __future__ import annotations
@@ -199,16 +227,19 @@ TARGET = 0.05
 # on its core, 737 s): 0.916 (-8.4 %; 12-19: 0.958, met), H(1.5 L)/H(0.5 L) 0.940, column gauge 0.945 -- missed now.
 # After the paddle fix (2026-12-24 late, README "Known limits": the paddle classed from its water side) re-measured so far:
 # (2.0, 15) 0.898 / 0.902 / 0.974 at dt_max 0.90 / 0.925 / 0.95 ms, mean 0.925 (column 0.929 / 0.914 / 1.050, mean 0.964);
-# (1.0, 20) 0.951 (column 0.907); (0.5, 15) 0.916 (0.896); long-wave (1.0, 20) 0.977 (1.014).  The other levels are of
-# before the fix (to be re-measured with -m long).
-MEASURED: dict[tuple[float, int], float] = {(0.5, 10): 0.833, (0.5, 15): 0.916, (0.5, 20): 0.882, (0.5, 30): 0.916,
-                                             (1.0, 10): 1.011, (1.0, 15): 0.871, (1.0, 20): 0.951,
-                                             (2.0, 15): 0.925}
+# (1.0, 20) 0.951 (column 0.907); (0.5, 15) 0.916 (0.896); long-wave (1.0, 20) 0.977 (1.014).  Then every level, with
+# ``python -m pytest -m long -rA`` (two workers, one thread each; 2026-12-24 18:37-19:39 UTC, 887c7af) and, for the
+# cases whose first test is an xfail (pytest shows no output for it), ``NUMBA_NUM_THREADS=1 python
+# benchmarks/mps_standing_wave_study.py --biesel KH R [--set ...]`` (the same bits): the table "After the paddle fix"
+# of the module docstring; MEASURED* hold these since.
+MEASURED: dict[tuple[float, int], float] = {(0.5, 10): 0.858, (0.5, 15): 0.916, (0.5, 20): 0.909, (0.5, 30): 0.956,
+                                             (1.0, 10): 0.863, (1.0, 15): 0.997, (1.0, 20): 0.951,
+                                             (2.0, 15): 0.925, (2.0, 30): 0.985}
 GUARD_MARGIN = 0.10
 # (kh, h/d0) -> the same runs' ratio at 1 L read by the column gauge c1 (module docstring, "Column gauges")
-MEASURED_COLUMN: dict[tuple[float, int], float] = {(1.0, 10): 0.998, (1.0, 15): 0.859, (1.0, 20): 0.907,
-                                                    (0.5, 10): 0.834, (0.5, 15): 0.896, (0.5, 20): 0.856,
-                                                    (0.5, 30): 0.945, (2.0, 15): 0.964}
+MEASURED_COLUMN: dict[tuple[float, int], float] = {(1.0, 10): 0.891, (1.0, 15): 1.045, (1.0, 20): 0.907,
+                                                    (0.5, 10): 0.836, (0.5, 15): 0.896, (0.5, 20): 0.912,
+                                                    (0.5, 30): 0.950, (2.0, 15): 0.964, (2.0, 30): 1.001}
 
 
 #: The settings README "Choosing settings" recommends for a long near field of long waves (mps/README.md "Surface
@@ -218,13 +249,14 @@ LONG_WAVE = {"numerics": {"re_density": 3.5, "re_laplacian": 3.5}, "pressure": {
 VARIANTS = {"defaults": {}, "long_wave": LONG_WAVE}
 # (kh, h/d0) -> ratio at 1 L with LONG_WAVE, one run at dt_max 1 ms (-m long), surface and column gauge: see the
 # module docstring, "Long-wave settings"
-MEASURED_LONG_WAVE: dict[tuple[float, int], float] = {(0.5, 20): 0.930, (0.5, 30): 0.963,
-                                                       (1.0, 20): 0.977, (1.0, 30): 0.949}
-MEASURED_COLUMN_LONG_WAVE: dict[tuple[float, int], float] = {(0.5, 20): 0.938, (0.5, 30): 0.971,
-                                                              (1.0, 20): 1.014, (1.0, 30): 0.949}
+MEASURED_LONG_WAVE: dict[tuple[float, int], float] = {(0.5, 20): 0.946, (0.5, 30): 0.966,
+                                                       (1.0, 20): 0.977, (1.0, 30): 0.996, (2.0, 30): 0.989}
+MEASURED_COLUMN_LONG_WAVE: dict[tuple[float, int], float] = {(0.5, 20): 0.940, (0.5, 30): 0.967,
+                                                              (1.0, 20): 1.014, (1.0, 30): 1.003, (2.0, 30): 1.016}
 #: the long-wave cases at h/d0 = 30 carry the verdict and run three realisations (judged by their mean, as the CI case)
 REALISATIONS_DT_MAX_LONG_WAVE: dict[tuple[float, int], tuple[float, ...]] = {(0.5, 30): (1e-3, 0.95e-3, 1.05e-3),
-                                                                             (1.0, 30): (1e-3, 0.95e-3, 1.05e-3)}
+                                                                             (1.0, 30): (1e-3, 0.95e-3, 1.05e-3),
+                                                                             (2.0, 30): (0.90e-3, 0.925e-3, 0.95e-3)}
 
 
 def _measured(gauge: str, variant: str) -> dict[tuple[float, int], float]:
@@ -300,7 +332,8 @@ _RESULTS: dict[tuple[float, int, str], tuple[float, float, float]] = {}  # one r
 #: (the bound dropped, mps/README.md "Time step") all three set dt.  A longer step does not pay here: at dt_max 1.85 / 1.9 /
 #: 1.95 / 2.0 ms (2026-12-21 night, one thread) the ratio was 0.907 / 0.922 / 0.898 / 0.861 (mean 0.897 against
 #: 0.933; ~27 s per run instead of ~55).  The long cases run once (1e-3 s).
-REALISATIONS_DT_MAX: dict[tuple[float, int], tuple[float, ...]] = {(2.0, 15): (0.90e-3, 0.925e-3, 0.95e-3)}
+REALISATIONS_DT_MAX: dict[tuple[float, int], tuple[float, ...]] = {(2.0, 15): (0.90e-3, 0.925e-3, 0.95e-3),
+                                                                   (2.0, 30): (0.90e-3, 0.925e-3, 0.95e-3)}
 
 
 def _check(kh, R, tmp_path_factory, variant="defaults"):
@@ -334,10 +367,11 @@ def _xfail_if_missed(kh, R, measured):
 
 
 # CI: the cheapest case (short waves, small flume).  Long: kh = 0.5 at h/d0 = 10, 15, 20 and 30, kh = 1 at 10, 15 and
-# 20; with the long-wave settings kh = 0.5 and 1 at h/d0 = 20 and 30.
+# 20, kh = 2 at 30; with the long-wave settings kh = 0.5 and 1 at h/d0 = 20 and 30, kh = 2 at 30.
 CI_CASES = [(2.0, 15)]
-LONG_CASES = [(0.5, 10), (0.5, 15), (0.5, 20), (0.5, 30), (1.0, 10), (1.0, 15), (1.0, 20)]  # (0.5, 30): ~9-12 min
-LONG_WAVE_CASES = [(0.5, 20), (0.5, 30), (1.0, 20), (1.0, 30)]
+LONG_CASES = [(0.5, 10), (0.5, 15), (0.5, 20), (0.5, 30), (1.0, 10), (1.0, 15), (1.0, 20),
+              (2.0, 30)]  # (0.5, 30): ~7-12 min; (2.0, 30): three realisations, ~3.5 min
+LONG_WAVE_CASES = [(0.5, 20), (0.5, 30), (1.0, 20), (1.0, 30), (2.0, 30)]
 
 
 def _params(cases, long: bool, target: bool, variant: str = "defaults"):
