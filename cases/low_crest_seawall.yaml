@@ -72,6 +72,9 @@
 #   binds here: dt = 1 ms throughout; `pytest -m long -s tests/validation/test_nest_low_crest.py`): into the channel
 #   1.06e-2 m3/s/m (95 % 1.00e-2 ... 1.27e-2, 4/4; drain 207 particles), over the crest 1.01e-2 (1.34 of EurOtop,
 #   1.68 of Goda), beyond 0.  Case 2 (h27) gave the same bits as on 12-23 (no repeat there).
+#   2026-12-24 evening, after the paddle fix (the paddle's back face no longer free surface; README "Known limits"):
+#   into the channel 1.13e-2 m3/s/m (95 % 1.08e-2 ... 1.25e-2, 4/4; drain 209 particles), over the crest 1.07e-2
+#   (1.42 of EurOtop, 1.78 of Goda), beyond 0 -- the same within the 4-wave interval.
 # Expected run time: 15 200 near-field steps (dt = 1e-3 s); measured 8.1 min end to end (far field ~3 s) while the
 # box ran at load ~18 on 2 cores (this job got 44 % of a core, 209 s CPU); idle estimate 2-3.5 min.
 # Fine run (not done): particle_spacing_m 0.0125 (lattice-aligned, ~6 000 fluid particles; ~4-8x the cost).

@@ -47,6 +47,9 @@
 #   more than case 1 (1.02e-2 the same evening) and some of it reaches the hinterland, as the seed describes,
 #   though not its order of magnitude or 2/3.  The waves are no longer lost at the paddle: H = 0.303 m one
 #   wavelength on, against 0.18 m without absorption (the section's 0.232 m plus the caisson's reflection).
+#   2026-12-24 evening, after the paddle fix (README "Known limits"; `pytest -m long -rA`): over the crest 1.35e-2
+#   m3/s/m (95 % 1.25e-2 ... 1.66e-2, 4/4; 0.90 of EurOtop, 0.98 of Goda), into the channel 1.39e-2 (drain 279
+#   particles), beyond the channel 1.6e-3 (4/4) -- the same within the interval.
 # Run time: 15 200 near-field steps; measured 10.2 min at load ~15 on 2 cores (35 % of a core, 215 s CPU); idle
 # estimate 2-4 min.
 name: low_crest_seawall_h27

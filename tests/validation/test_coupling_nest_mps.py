@@ -65,6 +65,19 @@ at 3.09 ms, so its realisations run at dt_max 2.95 / 3.0 / 3.05 ms (2 198 / 2 16
 untouched): FULL flexible 1 L 0.947 (0.981, 0.950, 0.910), 2 L 0.982 (0.969, 1.003, 0.975); Biesel piston 0.939
 (0.935, 0.968, 0.915), 0.967 (0.958, 0.965, 0.977); flux-matched piston 0.897 (0.904, 0.903, 0.883), 0.920 (0.914,
 0.916, 0.929) -- inside the guards (`python -m pytest -m long -s -n0 -k full` on the three nest files).
+After the paddle fix (2026-12-24 evening, 887c7af: the paddle's particles classed from its water side, README
+"Known limits"; ``python -m pytest -q -rA`` for CI and ``python -m pytest -m long -q -rA`` for FULL, two workers,
+one thread each), the same realisations (CI dt_max 3.9 / 4.0 / 4.1 ms, FULL 2.95 / 3.0 / 3.05 ms):
+  CI   flexible 1 L 0.936 (0.916, 0.953, 0.940), 2 L 0.907 (0.924, 0.915, 0.883)
+  CI   piston, piston_correction biesel  1 L 0.963 (0.968, 0.979, 0.943), 2 L 0.951 (0.959, 0.961, 0.935)
+  CI   flux-matched piston  1 L 0.901 (0.891, 0.917, 0.894), 2 L 0.896 (0.869, 0.919, 0.900)
+  FULL flexible 1 L 0.975 (0.964, 0.979, 0.983), 2 L 0.978 (0.986, 0.975, 0.974)
+  FULL piston, piston_correction biesel  1 L 0.948 (0.946, 0.944, 0.955), 2 L 0.949 (0.953, 0.936, 0.957)
+  FULL flux-matched piston  1 L 0.894 (0.921, 0.874, 0.888), 2 L 0.907 (0.906, 0.940, 0.874)
+against the same realisations before the fix (CI: the pooled levels 0.950 / 0.939 flexible, 0.943 / 0.938 Biesel
+piston, 0.889 / 0.892 flux-matched; FULL: the 2026-12-24 line above): the changes (-0.03 ... +0.03) are inside one
+set's scatter, so at kh 1.39 with H = 3-4 d0 the paddle's back face had cost the nest little, unlike the Biesel
+flume at H = 2-3 d0 (+4 % at kh 1, h/d0 20).  MEASURED_CI / MEASURED_FULL of the three files are these sets since.
 
 Which is closer: the flexible wall, at both gauges in the mean and in every single realisation at 2 L but one
 (dt_max 2.1 ms: 0.904 against the piston's 0.940).  Why: the flux-matched piston feeds only the depth mean of the
@@ -165,10 +178,10 @@ pytest.importorskip("mps.model")
 from _nest_flume import guard, kind_fixtures  # noqa: E402
 
 
-#: measured mean ratios H_mps / H_far (1 L, 2 L) over the nine CI realisations at dt_max 3.85-4.1 ms and the six
-#: FULL ones at 3.9-4.1 ms (module doc, 2026-12-21 night); _nest_flume.guard sits 0.05 below
-MEASURED_CI = (0.950, 0.939)
-MEASURED_FULL = (0.983, 0.953)
+#: measured mean ratios H_mps / H_far (1 L, 2 L) of the three CI and three FULL realisations after the paddle fix
+#: (module doc, 2026-12-24 evening); _nest_flume.guard sits 0.05 below
+MEASURED_CI = (0.936, 0.907)
+MEASURED_FULL = (0.975, 0.978)
 
 
 ci, full = kind_fixtures("flexible")

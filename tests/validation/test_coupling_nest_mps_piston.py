@@ -37,6 +37,11 @@ At Courant 0.4 (the default since 2026-12-21 night; new realisations, CI size, o
 0.862, 0.881), 2 L 0.874 (0.900, 0.842, 0.879) -- MISSED at 2 L by 2.6 %, the lowest set so far; inside the guard
 (0.889 / 0.892 - 0.05).  Over the nine CI realisations at ~4 ms and the six of 12-19/21 it stays on the 10 % edge,
 the farthest of the three wavemakers (flexible 0.941 / 0.910, Biesel piston 0.935 / 0.918 in the same set).
+After the paddle fix (2026-12-24 evening, ``python -m pytest -m long -q -rA``; single runs in
+test_coupling_nest_mps.py's module doc): CI 1 L 0.901, 2 L 0.896 -- MISSED at 2 L by 0.4 %; FULL 0.894 / 0.907 --
+met at 2 L by 0.7 % (the test's gauge), 1 L 0.6 % outside.  Still the farthest of the three (flexible CI 0.936 /
+0.907, FULL 0.975 / 0.978; Biesel piston 0.963 / 0.951, 0.948 / 0.949), on the 10 % edge at both sizes, as its
+linear theory (0.943) says it must be with any loss at all.  The guard's levels since.
 """
 
 from __future__ import annotations
@@ -49,9 +54,9 @@ pytest.importorskip("mps.model")
 from _nest_flume import guard, kind_fixtures  # noqa: E402
 
 
-#: measured mean ratios H_mps / H_far (1 L, 2 L) over the six CI realisations of 12-19 and 12-21 (module doc)
-MEASURED_CI = (0.889, 0.892)
-MEASURED_FULL = (0.903, 0.922)  # 0.897 / 0.920 at dt_max 2.95-3.05 ms on 2026-12-24 (test_coupling_nest_mps.py doc)
+#: measured mean ratios H_mps / H_far (1 L, 2 L) of the three CI and three FULL realisations (module doc)
+MEASURED_CI = (0.901, 0.896)  # after the paddle fix (module doc); 0.889 / 0.892 over the six of 12-19 and 12-21
+MEASURED_FULL = (0.894, 0.907)
 
 
 ci, full = kind_fixtures("piston")
@@ -63,9 +68,10 @@ def test_ci_size_piston_holds_its_measured_level(ci):
 
 
 @pytest.mark.long
-@pytest.mark.xfail(strict=False, reason="on the 10 % edge: 2 L means 0.884 / 0.899 over two sets of three "
-                                        "realisations, 0.892 over the six (Biesel's 0.943 times the MPS's loss); "
-                                        "a set of three can land either side, the guard holds the level")
+@pytest.mark.xfail(strict=False, reason="on the 10 % edge: 2 L means 0.884 / 0.899 / 0.896 over three sets of "
+                                        "three realisations (the last after the paddle fix; Biesel's 0.943 times "
+                                        "the MPS's loss); a set of three can land either side, the guard holds "
+                                        "the level")
 def test_ci_size_piston_two_wavelengths_from_wall_within_10_percent(ci):
     assert ci["g2L"]["ratio"] == pytest.approx(1.0, abs=0.10)
 

@@ -27,7 +27,9 @@ runs in test_coupling_nest_mps.py's module doc): over six CI realisations 1 L 0.
 0.954) -- met; FULL (three) 0.940 / 0.981 (flexible 0.989 / 0.946).  The guard's levels then.
 At Courant 0.4 (the default since 2026-12-21 night; new realisations): CI 1 L 0.935, 2 L 0.918 (flexible 0.941 /
 0.910), FULL 0.969 / 0.953 (flexible 0.976 / 0.959) -- met; over the nine CI realisations at ~4 ms 0.943 / 0.938
-(flexible 0.950 / 0.939), over the six FULL 0.955 / 0.967 (0.983 / 0.953): the guard's levels since.
+(flexible 0.950 / 0.939), over the six FULL 0.955 / 0.967 (0.983 / 0.953): the guard's levels then.
+After the paddle fix (2026-12-24 evening; single runs in test_coupling_nest_mps.py's module doc): CI 1 L 0.963, 2 L
+0.951 (flexible 0.936 / 0.907), FULL 0.948 / 0.949 (flexible 0.975 / 0.978) -- met; the guard's levels since.
 """
 
 from __future__ import annotations
@@ -40,10 +42,10 @@ pytest.importorskip("mps.model")
 from _nest_flume import guard, kind_fixtures  # noqa: E402
 
 
-#: measured mean ratios H_mps / H_far (1 L, 2 L) over the nine CI realisations at dt_max 3.85-4.1 ms and the six
-#: FULL ones (module doc; the single runs at Courant 0.4 in test_coupling_nest_mps.py's module doc)
-MEASURED_CI = (0.943, 0.938)
-MEASURED_FULL = (0.955, 0.967)  # 0.939 / 0.967 at dt_max 2.95-3.05 ms on 2026-12-24 (test_coupling_nest_mps.py doc)
+#: measured mean ratios H_mps / H_far (1 L, 2 L) of the three CI and three FULL realisations after the paddle fix
+#: (module doc; the single runs in test_coupling_nest_mps.py's module doc)
+MEASURED_CI = (0.963, 0.951)
+MEASURED_FULL = (0.948, 0.949)
 
 
 ci, full = kind_fixtures("piston_biesel")

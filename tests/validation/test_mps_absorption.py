@@ -166,7 +166,11 @@ def _kr(absorption: bool, case: str, tmp_path_factory) -> float:
 # ci without the clamp of negative pressures (the default since 2026-12-19): 0.888, 0.181 (Hm0 arriving 3.24 /
 # 2.86 mm); long 0.877, 0.271 (Hm0 arriving 5.38 / 5.18 mm; with the clamp 0.906, 0.140: the absorbing run's Kr
 # doubled in this realisation, still far inside KR_BOUND 0.60; one realisation each, not separated from scatter)
-MEASURED: dict[str, tuple[float, float]] = {"ci": (0.888, 0.181), "long": (0.877, 0.271)}
+# after the paddle fix (2026-12-24 evening, 887c7af; README "Known limits"; ``python -m pytest -q -rA`` and ``-m long
+# -q -rA``): ci 0.950, 0.282 (Hm0 arriving 2.95 / 3.00 mm); long 0.919, 0.187 (5.73 / 5.77 mm) -- the standing paddle
+# now returns 0.92-0.95 of the arriving wave (0.88 before; why it was low is not isolated), the
+# absorbing one 0.28 / 0.19 (0.18 / 0.27: one realisation each, the two cases moved in opposite directions)
+MEASURED: dict[str, tuple[float, float]] = {"ci": (0.950, 0.282), "long": (0.919, 0.187)}
 # Bound on the absorbing paddle's Kr: a regression guard at the measured level, NOT the theory's level (the
 # linear long-wave absorber should give 0.09 here, kr_long_wave_absorber(1, 0.1)).  History, CI case: 0.670 with
 # mps/ before 3df4b05 (plain integration of u_c), bound 0.80 set on it; 0.835 (reproduced twice) after 3df4b05
