@@ -69,6 +69,10 @@
 #   2009; apron end 6.58e-3.  The 9.4e-3 above is the first of them: one realisation of four waves.  With the
 #   long-wave setting (mps/README.md "Surface pressure half a spacing out": r_e 3.5, surface_pressure half_spacing) the
 #   same four: 6.98e-3 pooled (1.32 x EurOtop, 1.75 x Goda), the wave at the paddle gauge 99 against 107 mm.
+#   2026-12-24 evening, after the paddle fix (README "Known limits"), the same four realisations and report: q at the
+#   crest 7.69 / 7.94 / 7.69 / 6.75e-3 m3/s/m (dt_max 1 / 0.95 / 1.05 / 0.9 ms), pooled 7.52e-3 (95 % 7.04e-3 ...
+#   8.03e-3, 16 of 16 waves): 1.42 x EurOtop 2018 (inside its band), 1.88 x Goda 2009; apron end 6.17e-3.  The
+#   first is the CI test's run, to the bit.
 #
 # dt: the default dt_max 1e-3 s.  At 2 / 2.5 / 3.9 / 4 ms (2026-12-21) three of four runs lost a fluid particle
 # under the retreating paddle's foot (t = 8.5 / 3.9 / 3.0 s); with the paddle guard since (mps/README.md "Time step")

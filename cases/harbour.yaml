@@ -100,6 +100,11 @@
 #   0.89 of Goda 2009 (0.115); q_apron_end 6.2e-2.  Members 3.0e-2 ... 2.2e-1 (0.30-0.76 of their own EurOtop).
 #   Wall: per-wave peaks' wave part 105 kN/m (0.56 of Goda 2000), largest 209 kN/m (1.10, seed 4 at 68 s); moment
 #   per wave 0.47, largest 0.97.  Within the scatter of the runs above.
+#   PADDLE FIX (2026-12-24 evening; the paddle's back face no longer free surface, README "Known limits").  The same
+#   sweep and report (~13 min on 2 workers): pooled q_crest 9.9e-2 m3/s/m (95 % 7.0e-2 ... 1.32e-1, 41 of 61 waves),
+#   0.51 of EurOtop 2018 (0.193) and 0.86 of Goda 2009 (0.115); q_apron_end 5.9e-2.  Members 2.9e-2 ... 2.1e-1
+#   (0.28-0.71 of their own EurOtop).  Wall: per-wave peaks' wave part 102 kN/m (0.54 of Goda 2000's 189), largest
+#   225 kN/m above still water (1.19, seed 3 at 43 s); moment per wave 0.46, largest 0.97.  The same as before the fix.
 #
 # Run time (end to end, `flume-nest run cases/harbour.yaml --out DIR` or benchmarks/nest_harbour.py): idle box,
 # 2026-12-16: 132.5 s (far field 1.1 s, coupler 0.05 s, near field 130.7 s for 15 007 steps, 2.9e5 fluid
