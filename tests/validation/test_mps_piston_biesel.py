@@ -123,7 +123,7 @@ h/d0 30 with the long-wave settings and kh 2 are means of three realisations:
     1.0  10    0.863 (0.891)    1.011 (0.998)
     1.0  15    0.997 (1.045)    0.871 (0.859)
     1.0  20    0.951 (0.907)    0.920 (0.886)     0.977 (1.014)        0.936 (0.948)
-    1.0  30                                       0.996 (1.003)        0.949 (0.949)
+    1.0  30    0.958 (0.961)                      0.996 (1.003)        0.949 (0.949)
     2.0  15    0.925 (0.964)    0.935 (0.954)
     2.0  30    0.985 (1.001)                      0.989 (1.016)
 
@@ -133,7 +133,9 @@ kh 2 at h/d0 30 (added then, ``--biesel 2 30 --set numerics.dt_max_s=DT`` at DT 
 run): defaults 1.008 / 0.978 / 0.967 (column 1.000 / 1.010 / 0.994), long-wave settings 1.011 / 0.982 / 0.973
 (1.023 / 1.053 / 0.971); H(1.5 L)/H(0.5 L) 1.02 in both.  So at H = 3 d0 (h/d0 30) with the long-wave settings
 the piston makes Biesel's height within 5 % at kh 0.5, 1 and 2, by both gauges (kh 0.5 by 3.4 %, the closest to
-the edge); with the defaults kh 2 and kh 0.5 (surface 0.956, column 0.950: on the edge) too.  At h/d0 15 (H = 1.5
+the edge); with the defaults too, on the edge at kh 0.5 (surface 0.956, column 0.950, one run) and kh 1 (0.958 /
+0.947 / 0.971 at dt_max 1 / 0.95 / 1.05 ms, the last on two threads: mean 0.959, column 0.961 / 0.960 / 0.958, 0.960;
+the test runs the first).  At h/d0 15 (H = 1.5
 d0) the kh 2 top-particle gauge stays 7.5 % low (the column gauge 3.6 %).  With the
 defaults 13 of the 16 readings came closer to Biesel (mean |error| 0.104 -> 0.082; at H = 1 d0, h/d0 10, one
 realisation scatters by +-0.1, and kh 1 h/d0 10 / 15 traded places once more); they meet 5 % at kh 0.5 h/d0 30
@@ -233,11 +235,11 @@ TARGET = 0.05
 # benchmarks/mps_standing_wave_study.py --biesel KH R [--set ...]`` (the same bits): the table "After the paddle fix"
 # of the module docstring; MEASURED* hold these since.
 MEASURED: dict[tuple[float, int], float] = {(0.5, 10): 0.858, (0.5, 15): 0.916, (0.5, 20): 0.909, (0.5, 30): 0.956,
-                                             (1.0, 10): 0.863, (1.0, 15): 0.997, (1.0, 20): 0.951,
+                                             (1.0, 10): 0.863, (1.0, 15): 0.997, (1.0, 20): 0.951, (1.0, 30): 0.958,
                                              (2.0, 15): 0.925, (2.0, 30): 0.985}
 GUARD_MARGIN = 0.10
 # (kh, h/d0) -> the same runs' ratio at 1 L read by the column gauge c1 (module docstring, "Column gauges")
-MEASURED_COLUMN: dict[tuple[float, int], float] = {(1.0, 10): 0.891, (1.0, 15): 1.045, (1.0, 20): 0.907,
+MEASURED_COLUMN: dict[tuple[float, int], float] = {(1.0, 10): 0.891, (1.0, 15): 1.045, (1.0, 20): 0.907, (1.0, 30): 0.961,
                                                     (0.5, 10): 0.836, (0.5, 15): 0.896, (0.5, 20): 0.912,
                                                     (0.5, 30): 0.950, (2.0, 15): 0.964, (2.0, 30): 1.001}
 
@@ -366,11 +368,11 @@ def _xfail_if_missed(kh, R, measured):
     return []
 
 
-# CI: the cheapest case (short waves, small flume).  Long: kh = 0.5 at h/d0 = 10, 15, 20 and 30, kh = 1 at 10, 15 and
-# 20, kh = 2 at 30; with the long-wave settings kh = 0.5 and 1 at h/d0 = 20 and 30, kh = 2 at 30.
+# CI: the cheapest case (short waves, small flume).  Long: kh = 0.5 at h/d0 = 10, 15, 20 and 30, kh = 1 at 10, 15,
+# 20 and 30, kh = 2 at 30; with the long-wave settings kh = 0.5 and 1 at h/d0 = 20 and 30, kh = 2 at 30.
 CI_CASES = [(2.0, 15)]
-LONG_CASES = [(0.5, 10), (0.5, 15), (0.5, 20), (0.5, 30), (1.0, 10), (1.0, 15), (1.0, 20),
-              (2.0, 30)]  # (0.5, 30): ~7-12 min; (2.0, 30): three realisations, ~3.5 min
+LONG_CASES = [(0.5, 10), (0.5, 15), (0.5, 20), (0.5, 30), (1.0, 10), (1.0, 15), (1.0, 20), (1.0, 30),
+              (2.0, 30)]  # (0.5, 30): ~7-12 min; (1.0, 30): ~2.5 min; (2.0, 30): three realisations, ~3.5 min
 LONG_WAVE_CASES = [(0.5, 20), (0.5, 30), (1.0, 20), (1.0, 30), (2.0, 30)]
 
 
