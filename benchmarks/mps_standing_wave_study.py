@@ -606,20 +606,13 @@ def run_biesel(sets: list[str], kh: float, per_depth: int) -> str:
 
     sys.path.insert(0, str(ROOT / "tests" / "validation"))
     import test_mps_piston_biesel as tb
-    from mps.options import NearField as _NF
 
-    flume = tb.flume
-
-    def overridden(*args, **kw):
-        d = flume(*args, **kw).model_dump(mode="json", exclude_unset=True)
-        return _NF.model_validate(apply_overrides(d, sets))
-
-    tb.flume = overridden
-    try:
-        with tempfile.TemporaryDirectory() as tmp:
-            ratio, damping, ratio_column = tb.simulate(kh, per_depth, tmp)
-    finally:
-        tb.flume = flume
+    settings = {}
+    for s in sets:
+        key, _, val = s.partition("=")
+        settings[key] = yaml.safe_load(val)
+    with tempfile.TemporaryDirectory() as tmp:
+        ratio, damping, ratio_column = tb.simulate(kh, per_depth, tmp, settings=settings)
     label = " ".join(sets) or "defaults"
     return (f"biesel kh={kh:g} h/d0={per_depth} {label} | ratio at 1 L {ratio:.3f} (column gauge {ratio_column:.3f}) | "
             f"H(1.5 L)/H(0.5 L) {damping:.3f}")

@@ -148,6 +148,7 @@ import numpy as np
 import pytest
 
 from coupling.formulas import biesel_piston
+from coupling.sweep import set_dotted
 from _flume import Wave, envelope, fit_height, flume, piston_stroke, run
 
 H_DEPTH = 0.05
@@ -246,8 +247,9 @@ MEASURED_COLUMN: dict[tuple[float, int], float] = {(1.0, 10): 0.891, (1.0, 15): 
 
 #: The settings README "Choosing settings" recommends for a long near field of long waves (mps/README.md "Surface
 #: pressure half a spacing out"): r_e = 3.5 d0 for the number density and the Laplacian, the surface pressure half a
-#: spacing out.  Its cases (``-m long``) are the defaults' flumes with these overrides.
-LONG_WAVE = {"numerics": {"re_density": 3.5, "re_laplacian": 3.5}, "pressure": {"surface_pressure": "half_spacing"}}
+#: spacing out.  Its cases (``-m long``) are the defaults' flumes with these overrides (dotted near-field keys, as
+#: ``flume-nest sweep --vary`` and the study script's ``--set`` take them).
+LONG_WAVE = {"numerics.re_density": 3.5, "numerics.re_laplacian": 3.5, "pressure.surface_pressure": "half_spacing"}
 VARIANTS = {"defaults": {}, "long_wave": LONG_WAVE}
 # (kh, h/d0) -> ratio at 1 L with LONG_WAVE, one run at dt_max 1 ms (-m long), surface and column gauge: see the
 # module docstring, "Long-wave settings"
@@ -273,8 +275,8 @@ def window(wave: Wave, x: float) -> tuple[float, float]:
 
 
 def simulate(kh: float, R: int, tmpdir: str, dt_max_s: float = 1e-3, settings: dict | None = None):
-    """One run of the flume at (kh, h/d0 = R) with the near-field overrides ``settings`` (nested, e.g.
-    LONG_WAVE): (ratio at 1 L by the surface gauge, H(1.5 L)/H(0.5 L), ratio at 1 L by the column gauge)."""
+    """One run of the flume at (kh, h/d0 = R) with the near-field overrides ``settings`` ({dotted key: value},
+    e.g. LONG_WAVE): (ratio at 1 L by the surface gauge, H(1.5 L)/H(0.5 L), ratio at 1 L by the column gauge)."""
     w = Wave(kh, H_DEPTH)
     w.check()
     d0 = H_DEPTH / R
@@ -286,8 +288,8 @@ def simulate(kh: float, R: int, tmpdir: str, dt_max_s: float = 1e-3, settings: d
     opt = flume(w, d0, dur, stroke, xg, x_toe=X_TOE_L[kh] * w.L, dt_max_s=dt_max_s, column_gauges=True)
     if settings:
         d = opt.model_dump(mode="json", exclude_unset=True)
-        for key, sub in settings.items():
-            d[key] = {**d.get(key, {}), **sub}
+        for key, value in settings.items():
+            set_dotted(d, key, value, f"settings {key}")
         opt = type(opt).model_validate(d)
     ds, steps, wall, m = run(opt)
     t = ds.time.values
