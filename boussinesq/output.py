@@ -120,7 +120,7 @@ class Recorder:
         out = {}
         common = {"equations": opt.equations, "z_alpha_over_h": m.grid.za_ratio,
                   "dx_m": m.grid.dx, "featureType": "timeSeries"}
-        t_attrs = _attrs("s", "time since start of the simulation", "time", axis="T")
+        t_attrs = _attrs("s", "time since start of the simulation", comment="elapsed model time; CF 4.4 time axes need a reference date ('seconds since ...'), which a simulation has not")
         if "gauges" in self.streams:
             s = self.streams["gauges"]
             d = np.array(s.data) if s.data else np.zeros((0, 5, len(opt.gauges)))

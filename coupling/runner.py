@@ -149,6 +149,28 @@ class _StopRequest:
         return False
 
 
+class _Shield:
+    """Ctrl-C while the outputs and the checkpoint are written: said, not obeyed (an interrupt there would lose
+    them: probes.nc, the checkpoint, a half-written checkpoint left behind).  Only in the main thread."""
+
+    def __init__(self):
+        self._old = None
+
+    @staticmethod
+    def _handler(signum, frame):
+        print("\ninterrupt: the outputs are being written; wait for them", file=sys.stderr)
+
+    def __enter__(self):
+        if threading.current_thread() is threading.main_thread():
+            self._old = signal.signal(signal.SIGINT, self._handler)
+        return self
+
+    def __exit__(self, *exc) -> bool:
+        if self._old is not None:
+            signal.signal(signal.SIGINT, self._old)
+        return False
+
+
 def _save_checkpoint(out_dir: Path, scene_json: str, label: str, model: Any, state: dict) -> bool:
     """coupling.checkpoint.save, or one line on stderr and False when the model cannot be pickled or the disk
     refuses (the run itself goes on; an earlier checkpoint stays)."""
@@ -284,25 +306,27 @@ def run_model(model: Any, out_dir: str | Path, scene_json: str, progress: bool =
                                 f"{model.status()}", refresh=True)
         bar.close()
     if interrupted:
-        _write_outputs(model, out_dir, scene_json, label, whole_run_cost(wall))
-        how = "outputs so far written to"
-        if between_steps and _save_checkpoint(out_dir, scene_json, label, model, runner_state(wall)):
-            how = "checkpoint and outputs so far written to"
-        else:
-            between_steps = False
+        with _Shield():
+            _write_outputs(model, out_dir, scene_json, label, whole_run_cost(wall))
+            how = "outputs so far written to"
+            if between_steps and _save_checkpoint(out_dir, scene_json, label, model, runner_state(wall)):
+                how = "checkpoint and outputs so far written to"
+            else:
+                between_steps = False
         print(f"{label or 'run'}: interrupted at t={model.t:.6g} s; {how} {out_dir}"
               + (" (go on with: flume-nest run SCENE --out DIR --resume)" if between_steps else ""),
               file=sys.stderr)
         raise KeyboardInterrupt
 
-    if interval and (snaps.last_time is None or model.t > snaps.last_time + eps):
-        note = "last good state before the divergence" if diverged else None
-        try:
-            snaps.write(model, note=note)
-        except OutputError as exc:  # a model that did not keep its last good state
-            print(f"{label or 'run'}: final snapshot not written: {exc}", file=sys.stderr)
-    written = _write_outputs(model, out_dir, scene_json, label, whole_run_cost(wall))
-    if not diverged:
+    with _Shield():
+        if interval and (snaps.last_time is None or model.t > snaps.last_time + eps):
+            note = "last good state before the divergence" if diverged else None
+            try:
+                snaps.write(model, note=note)
+            except OutputError as exc:  # a model that did not keep its last good state
+                print(f"{label or 'run'}: final snapshot not written: {exc}", file=sys.stderr)
+        written = _write_outputs(model, out_dir, scene_json, label, whole_run_cost(wall))
+        # a finished or diverged run needs no checkpoint (a diverged one would only resume into the divergence)
         _ckpt.remove(out_dir)
     if diverged:
         print(f"{label or 'run'}: diverged at t={model.t:.6g} s after {model.step_count} steps: {diverged} "

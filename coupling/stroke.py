@@ -319,7 +319,7 @@ def build_stroke(sections_ds: xr.Dataset, section: str, kind: str, z_layers: Seq
             z_layer=(("layer",), z, dict(units="m", long_name="wall layer centre elevation relative to still water level", positive="up")),
         ),
         coords=dict(
-            time=("time", tn, dict(units="s", long_name="near-field time", standard_name="time")),
+            time=("time", tn, dict(units="s", long_name="near-field time")),
             layer=("layer", np.arange(z.size, dtype=np.int64), dict(long_name="wall layer index, bottom to top")),
         ),
         attrs=dict(

@@ -748,7 +748,7 @@ class MPSModel:
                     "units": "1", "long_name": f"fluid particles {what} {name} so far",
                     "comment": "particle ledger: initial + inflow - outflow = current fluid particles"})
         return xr.Dataset(data, coords={"time": ("time", t, {"units": "s", "long_name": "time",
-                                                              "standard_name": "time", "axis": "T"})})
+                                                              "comment": ELAPSED_TIME})})
 
     def outputs(self) -> dict[str, xr.Dataset]:
         ds = self.probes_dataset()
@@ -814,6 +814,11 @@ class MPSModel:
         pts = np.column_stack([P.x, np.zeros(P.n), P.z])
         return pts, {"velocity": np.column_stack([P.vx, np.zeros(P.n), P.vz]), "pressure": P.p.copy(),
                      "kind": P.kind.astype(np.int32), "id": P.pid.copy()}
+
+
+#: the time coordinate's comment (probes.nc)
+ELAPSED_TIME = ("elapsed model time; CF 4.4 time axes need a reference date ('seconds since ...'), which a "
+                "simulation has not")
 
 
 def backup_pos(P, i) -> str:

@@ -30,6 +30,18 @@ from pydantic import BaseModel, ConfigDict, Field, FilePath, model_validator
 
 Point = tuple[float, float]
 
+#: probes.nc's ledger variables: inflow_particles_<inflow>, outflow_particles_<outflow>
+LEDGER_PREFIXES = ("inflow_particles_", "outflow_particles_")
+_NAME_CHARS = set("ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789_")
+
+
+def _check_variable_name(key: str, name: str) -> None:
+    """A probe, inflow or outflow name becomes (part of) a netCDF variable or attribute name: a letter, then
+    letters, digits or underscores (CF 1.8 section 2.3)."""
+    if not (name and name[0].isascii() and name[0].isalpha() and set(name) <= _NAME_CHARS):
+        raise ValueError(f"{key} '{name}' must start with a letter and hold only letters, digits and underscores "
+                         "(it names a netCDF variable)")
+
 
 class _Strict(BaseModel):
     """Unknown keys and infinite / NaN floats are refused."""
@@ -492,8 +504,12 @@ class NearField(_Strict):
                              "predicted positions)")
         names = set()
         for k, p in enumerate(self.probes):
+            _check_variable_name(f"probes[{k}].name", p.name)
             if p.name in names:
                 raise ValueError(f"probes[{k}].name '{p.name}' is used twice")
+            if p.name == "time" or p.name.startswith(LEDGER_PREFIXES):
+                raise ValueError(f"probes[{k}].name '{p.name}' is a name probes.nc keeps for its time coordinate "
+                                 f"or the particle ledger ({', '.join(x + '*' for x in LEDGER_PREFIXES)})")
             names.add(p.name)
             if p.kind == "paddle" and self.wavemaker is None:
                 raise ValueError(f"probes[{k}]: a paddle probe needs a wavemaker")
@@ -520,7 +536,10 @@ class NearField(_Strict):
         inflow_names = set()
         outflow_names = [o.name for o in self.outflows]
         span = {"x": (d.x_min_m, d.x_max_m), "z": (d.z_min_m, d.z_max_m)}
+        for k, o in enumerate(self.outflows):
+            _check_variable_name(f"outflows[{k}].name", o.name)
         for k, f in enumerate(self.inflows):
+            _check_variable_name(f"inflows[{k}].name", f.name)
             if f.name in inflow_names:
                 raise ValueError(f"inflows[{k}].name '{f.name}' is used twice")
             inflow_names.add(f.name)

@@ -2,19 +2,48 @@
 
 Each probe is built from its scene entry and samples the model state; the model records samples every
 ``probe_interval_s`` (at the first step ending at or after each sample time; the recorded time is the actual
-time).  Particles with number density below ``SPRAY_FRACTION * n0`` are spray (isolated drops) and are not
-taken as the water surface or the surge front.
+time).  Spray is not taken as the water surface or the surge front (:func:`water`): fluid particles with number
+density below ``SPRAY_FRACTION * n0`` (drops in the air), and fluid particles in a cluster of fewer than
+``SPRAY_CLUSTER`` fluid particles linked within ``LINK_RADIUS`` d0 of each other (drops on a wall or in a corner,
+whose number density the wall particles fill up).
 """
 
 from __future__ import annotations
 
 import numpy as np
+from scipy.sparse import coo_matrix
+from scipy.sparse.csgraph import connected_components
+from scipy.spatial import cKDTree
 
 from .kernels.kinds import FLUID, WALL
 from .options import (CountProbe, FrontProbe, GaugeProbe, OvertoppingProbe, PaddleProbe, PressureProbe,
                       WallForceProbe, WallMomentProbe)
 
 SPRAY_FRACTION = 0.4
+SPRAY_CLUSTER = 5
+LINK_RADIUS = 1.5
+#: said in the comment of every probe that reads the pressure
+FIRST_SAMPLE = "; the sample at t = 0 precedes the first pressure solve and reads 0"
+
+
+def water(m) -> np.ndarray:
+    """Mask of the fluid particles that are not spray (module docstring), at the model's present state; computed
+    once per state (cached by step count and particle count, as probes sample after a step)."""
+    key = (m.step_count, m.particles.n)
+    cached = getattr(m, "_water_cache", None)
+    if cached is not None and cached[0] == key:
+        return cached[1]
+    P = m.particles
+    mask = (P.kind == FLUID) & (m.n_now >= SPRAY_FRACTION * m.n0)
+    idx = np.flatnonzero(P.kind == FLUID)
+    if idx.size:
+        pairs = cKDTree(np.column_stack([P.x[idx], P.z[idx]])).query_pairs(LINK_RADIUS * m.d0, output_type="ndarray")
+        graph = coo_matrix((np.ones(len(pairs)), (pairs[:, 0], pairs[:, 1])), shape=(idx.size, idx.size))
+        _, label = connected_components(graph, directed=False)
+        size = np.bincount(label)
+        mask[idx[size[label] < SPRAY_CLUSTER]] = False
+    m._water_cache = (key, mask)
+    return mask
 
 
 class Gauge:
@@ -28,12 +57,14 @@ class Gauge:
         self.swl = opt.still_water_level_m
         self.d0 = model.d0
         self.dry = model.opt.domain.z_min_m - self.swl
-        self.comment = ("top of the water column: highest non-spray fluid particle within d0 of x, plus d0/2; "
+        self.comment = ("top of the water column: highest non-spray fluid particle within d0 of x, plus d0/2 (spray: "
+                        f"n < {SPRAY_FRACTION:g} n0, or a cluster of fewer than {SPRAY_CLUSTER} fluid particles within "
+                        f"{LINK_RADIUS:g} d0 of each other); "
                         f"{self.dry:g} m where the strip is dry (also while the paddle stands over x)")
 
     def sample(self, m) -> float:
         P = m.particles
-        sel = (P.kind == FLUID) & (np.abs(P.x - self.x) < self.d0) & (m.n_now >= SPRAY_FRACTION * m.n0)
+        sel = (np.abs(P.x - self.x) < self.d0) & water(m)
         if not sel.any():
             return self.dry
         return float(P.z[sel].max() + 0.5 * self.d0 - self.swl)
@@ -94,7 +125,7 @@ class Pressure:
         self.name = opt.name
         self.x, self.z = opt.x_m, opt.z_m
         self.radius = opt.radius_m or model.re_n
-        self.comment = f"mean pressure of fluid and surface-wall particles within {self.radius:g} m"
+        self.comment = f"mean pressure of fluid and surface-wall particles within {self.radius:g} m" + FIRST_SAMPLE
 
     def sample(self, m) -> float:
         P = m.particles
@@ -130,7 +161,8 @@ class WallForce:
             raise ValueError(f"probes[{index}] ({opt.name}): the wall behind the face x = {opt.x_m} m moves (a "
                              f"wavemaker or an inflow block); {opt.kind} measures fixed walls only")
         self.comment = (f"d0 x sum of the pressures of the wall particles at x = {self.x_col:g} m, "
-                        f"{self.z0:g} <= z <= {self.z1:g} m (the first column behind the face x = {opt.x_m:g} m)")
+                        f"{self.z0:g} <= z <= {self.z1:g} m (the first column behind the face x = {opt.x_m:g} m)"
+                        + FIRST_SAMPLE)
         self.attrs = {"x_m": opt.x_m, "z_min_m": self.z0, "z_max_m": self.z1, "water_side": opt.water_side,
                       "particle_spacing_m": d0, "column_z_m": np.sort(P.z[self._column(P)]).astype(float)}
 
@@ -152,7 +184,8 @@ class WallMoment(WallForce):
         super().__init__(opt, model, index)
         self.z_axis = opt.axis_z()
         self.comment = (f"d0 x sum of p (z - {self.z_axis:g} m) over the wall particles at x = {self.x_col:g} m, "
-                        f"{self.z0:g} <= z <= {self.z1:g} m (the first column behind the face x = {opt.x_m:g} m)")
+                        f"{self.z0:g} <= z <= {self.z1:g} m (the first column behind the face x = {opt.x_m:g} m)"
+                        + FIRST_SAMPLE)
         self.attrs["about_z_m"] = self.z_axis
 
     def sample(self, m) -> float:
@@ -176,7 +209,7 @@ class Front:
 
     def sample(self, m) -> float:
         P = m.particles
-        sel = (P.kind == FLUID) & (m.n_now >= SPRAY_FRACTION * m.n0)
+        sel = water(m)
         if not sel.any():
             return 0.0
         return float((self.sign * (P.x[sel] - self.origin)).max() + 0.5 * self.d0)

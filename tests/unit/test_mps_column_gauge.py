@@ -36,8 +36,10 @@ def _lattice(top_of_column):
     xw = np.arange(0.5 * D0, 0.4, D0)
     P = SimpleNamespace(x=np.r_[xs, xw], z=np.r_[zs, np.full(xw.size, -0.5 * D0)],
                         kind=np.r_[kind, np.full(xw.size, WALL)])
+    P.n = P.x.size
     n = np.full(P.x.size, 1.0)
-    return SimpleNamespace(particles=P, d0=D0, n_now=n, n0=1.0, opt=SimpleNamespace(domain=SimpleNamespace(z_min_m=-0.05)))
+    return SimpleNamespace(particles=P, d0=D0, n_now=n, n0=1.0, step_count=0,
+                           opt=SimpleNamespace(domain=SimpleNamespace(z_min_m=-0.05)))
 
 
 @pytest.mark.parametrize("x", [0.2, 0.2037, 0.1951])

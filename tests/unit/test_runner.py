@@ -127,6 +127,48 @@ def test_sigint_finishes_the_step_then_writes_outputs_and_reraises(tmp_path, fak
     assert signal.getsignal(signal.SIGINT) is before  # the handler is put back
 
 
+def test_a_second_sigint_while_the_outputs_are_written_does_not_lose_them(tmp_path, fake_model_cls, monkeypatch,
+                                                                          capsys):
+    """The first Ctrl-C stops the run; a second one that lands while probes.nc is written is said, not obeyed (it
+    used to raise out of the writing: no probes.nc, no checkpoint)."""
+    import os
+    import signal
+
+    import coupling.runner as runner
+
+    model = fake_model_cls(t_end=1.0, dt=0.01)
+    real_step, real_write = model.step, runner._write_outputs
+
+    def step():
+        if model.step_count == 5:
+            os.kill(os.getpid(), signal.SIGINT)
+        return real_step()
+
+    def write(*a, **k):
+        os.kill(os.getpid(), signal.SIGINT)  # the second Ctrl-C
+        return real_write(*a, **k)
+
+    model.step = step
+    monkeypatch.setattr(runner, "_write_outputs", write)
+    before = signal.getsignal(signal.SIGINT)
+    with pytest.raises(KeyboardInterrupt):
+        run_model(model, tmp_path, SCENE, progress=False)
+    with xr.open_dataset(tmp_path / "probes.nc") as ds:
+        assert ds.sizes["time"] == 7
+    assert "the outputs are being written" in capsys.readouterr().err
+    assert signal.getsignal(signal.SIGINT) is before
+
+
+def test_a_diverged_run_leaves_no_checkpoint(tmp_path, fake_model_cls):
+    """A checkpoint from earlier in a run that then diverged would only resume into the divergence."""
+    from coupling.checkpoint import CHECKPOINT_NAME
+
+    (tmp_path / CHECKPOINT_NAME).write_bytes(b"an earlier timer checkpoint")
+    model = fake_model_cls(t_end=1.0, dt=0.01, diverge_at_step=8)
+    assert run_model(model, tmp_path, SCENE, progress=False)["diverged"]
+    assert not (tmp_path / CHECKPOINT_NAME).exists()
+
+
 def test_interrupt_writes_outputs_so_far_and_reraises(tmp_path, fake_model_cls):
     model = fake_model_cls(t_end=1.0, dt=0.01)
     real_step = model.step
