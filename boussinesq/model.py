@@ -187,8 +187,9 @@ class SpongeTerm:
 class SourceTerm:
     """Wei-Kirby-Sun source: one Gaussian shape, amplitude sum_n D_n sin(omega_n t + phi_n) times the ramp."""
 
-    def __init__(self, grid, shape, D, omega, phase, ramp_s):
+    def __init__(self, grid, shape, D, omega, phase, ramp_s, h_dry=0.0):
         self.grid = grid
+        self.h_dry = float(h_dry)  # wet-dry's min_depth_m: no momentum source where the water is thinner
         self.shape = shape[0][None, :].copy()
         self.i0 = shape[1]
         self.D, self.omega, self.phase, self.ramp = D, omega, phase, ramp_s
@@ -200,7 +201,7 @@ class SourceTerm:
 
     def __call__(self, t, eta, u, P, re, rp):
         self.amp[0] = self.amplitude(t)
-        terms.add_source(eta, P, self.grid.h, self.shape, self.amp, self.i0, re, rp)
+        terms.add_source(eta, P, self.grid.h, self.shape, self.amp, self.i0, self.h_dry, re, rp)
 
 
 class EddyViscosityTerm:
@@ -337,7 +338,8 @@ class BoussinesqModel:
         xa = gr.x_all
         sel = np.nonzero((np.abs(xa - w.x_m) <= r) & (np.arange(gr.n) >= NG) & (np.arange(gr.n) < gr.n - NG))[0]
         shape = np.exp(-beta * (xa[sel] - w.x_m) ** 2)
-        self.source = SourceTerm(gr, (shape, int(sel[0])), D, om, ph, w.ramp_s)
+        self.source = SourceTerm(gr, (shape, int(sel[0])), D, om, ph, w.ramp_s,
+                                 0.0 if self.wd is None else self.wd.min_depth_m)
         self.terms.append(self.source)
 
     def _build_sponges(self):

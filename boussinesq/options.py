@@ -41,6 +41,12 @@ class NamedPoint(_Strict):
     x_m: float = Field(description="position along the transect [m]")
 
 
+#: the steepest bed the dispersive equations take (1:1; measured to converge at 1:1 and 1:5, not at a step)
+MAX_DISPERSIVE_SLOPE = 1.0
+#: Miche's limiting steepness: H_max = MICHE L tanh(kh)
+MICHE = 0.142
+
+
 class RegularWaves(_Strict):
     """Regular waves from the Wei, Kirby & Sun (1999) internal source function (a mass source)."""
 
@@ -102,16 +108,27 @@ class TimeSeriesWaves(_Strict):
         return self
 
     def record(self) -> tuple[np.ndarray, np.ndarray]:
+        """(t [s], eta [m]) of the file: CSV, or netCDF ``eta`` over one dimension with a coordinate of seconds
+        (units ``s`` or ``seconds``; ``<unit> since <date>`` is read as that unit from the first sample)."""
         p = Path(self.eta_file)
         if p.suffix.lower() in (".nc", ".nc4", ".cdf"):
             import xarray as xr
 
-            with xr.open_dataset(p) as ds:
+            with xr.open_dataset(p, decode_times=False) as ds:
                 if "eta" not in ds:
                     raise ValueError(f"eta_file: {p.name} has no variable 'eta'")
-                return np.asarray(ds["eta"]["time"], dtype=float), np.asarray(ds["eta"], dtype=float)
+                t = _coordinate(ds["eta"], p, "eta_file")
+                return _seconds(t, p), np.asarray(ds["eta"], dtype=float)
         a = _read_two_columns(p, "eta_file")
         return a[:, 0], a[:, 1]
+
+    def peak_period(self) -> float:
+        """1 / the frequency of the record's largest Fourier component in f_min_hz … f_max_hz (what the source is
+        tuned to: boussinesq.model._build_wavemaker)."""
+        from .wavemaker import record_components
+
+        f, amp, _ = record_components(*self.record(), self.f_min_hz, self.f_max_hz)
+        return 1.0 / float(f[np.argmax(amp)])
 
 
 Wavemaker = Annotated[Union[RegularWaves, IrregularWaves, SolitaryWave, TimeSeriesWaves],
@@ -230,7 +247,7 @@ class FarField(_Strict):
         if self.bathymetry is not None:
             a = np.asarray(self.bathymetry, dtype=float).reshape(-1, 2)
             return a[:, 0].copy(), a[:, 1].copy()
-        return _read_bathymetry_file(Path(self.bathymetry_file))
+        return read_bathymetry_file(Path(self.bathymetry_file))
 
     def depth_at(self, x) -> np.ndarray:
         xp, hp = self.profile()
@@ -244,7 +261,7 @@ class FarField(_Strict):
             fmax = w.f_max_hz or 2.5 / w.tp_s
             return [w.tp_s, 1.0 / fmax]
         if isinstance(w, TimeSeriesWaves):
-            return [1.0 / w.f_min_hz, 1.0 / w.f_max_hz]
+            return [w.peak_period(), 1.0 / w.f_max_hz]
         return []
 
     def damping_estimate(self, period_s: float, x_to: float) -> float:
@@ -316,6 +333,15 @@ class FarField(_Strict):
             i = int(np.argmin(hc))
             raise ValueError(f"bathymetry: depth_m must be > 0 (water) everywhere; found {hc[i]:.4g} m at "
                              f"x = {xc[i]:.4g} m (or add 'wet_dry:' for a shoreline)")
+        if self.equations != "nswe" and len(xp) > 1:
+            slope = np.abs(np.diff(hp) / np.diff(xp))
+            i = int(np.argmax(slope))
+            if slope[i] > MAX_DISPERSIVE_SLOPE:
+                raise ValueError(f"bathymetry: the bed slopes 1:{1 / slope[i]:.3g} between x = {xp[i]:g} and "
+                                 f"{xp[i + 1]:g} m; the {self.equations} equations assume a mild slope and steeper "
+                                 f"than 1:{1 / MAX_DISPERSIVE_SLOPE:g} they block the waves (a step in depth lets "
+                                 "less through as dx shrinks): spread the change over a longer distance, or use "
+                                 "equations: nswe")
         lo, hi = self.x_min_m, self.x_max_m
         if self.wet_dry is not None and self.boundary_left == "periodic":
             raise ValueError("wet_dry: not available with periodic boundaries")
@@ -345,6 +371,16 @@ class FarField(_Strict):
                 raise ValueError(f"wavemaker.x_m: {w.x_m} m is on land (depth {float(self.depth_at(w.x_m)):.3g} m)")
             if w.type != "solitary":
                 h = float(self.depth_at(w.x_m))
+                H, T = (w.height_m, w.period_s) if isinstance(w, RegularWaves) else (
+                    (w.hs_m, w.tp_s) if isinstance(w, IrregularWaves) else (None, None))
+                if H is not None:
+                    k = dispersion.k_airy(2 * math.pi / T, h, self.gravity_m_s2)
+                    H_max = MICHE * 2 * math.pi / k * math.tanh(k * h)
+                    if H > H_max:
+                        key = "height_m" if isinstance(w, RegularWaves) else "hs_m"
+                        raise ValueError(f"wavemaker.{key}: {H:g} m is above the breaking limit {H_max:.3g} m at the "
+                                         f"source (Miche: {MICHE} L tanh kh, h = {h:.3g} m, T = {T:g} s); such a "
+                                         "wave cannot travel there")
                 for T in self.periods():
                     kh = dispersion.k_airy(2 * math.pi / T, h, self.gravity_m_s2) * h
                     lim = dispersion.KH_VALID[self.equations]
@@ -387,8 +423,37 @@ class FarField(_Strict):
         return self
 
 
-def _read_bathymetry_file(path: Path) -> tuple[np.ndarray, np.ndarray]:
-    """CSV with header x_m, depth_m (or 2 unnamed columns), or netCDF with depth_m/h over x."""
+def _coordinate(var, path: Path, key: str) -> np.ndarray:
+    """The values of the coordinate variable of ``var``'s only dimension (a netCDF file's variable without one,
+    or over more than one dimension, is refused, naming ``key``: its sample index is no position or time)."""
+    if var.ndim != 1:
+        raise ValueError(f"{key}: {path.name}: '{var.name}' must lie over one dimension (it has {var.ndim}: "
+                         f"{', '.join(map(str, var.dims)) or 'none'})")
+    dim = var.dims[0]
+    if dim not in var.coords:
+        raise ValueError(f"{key}: {path.name}: '{var.name}' has no coordinate variable '{dim}' (its values are "
+                         "needed, not the sample index)")
+    return np.asarray(var[dim].values, dtype=float)
+
+
+_SECONDS = {"s": 1.0, "sec": 1.0, "second": 1.0, "seconds": 1.0, "min": 60.0, "minute": 60.0, "minutes": 60.0,
+            "h": 3600.0, "hour": 3600.0, "hours": 3600.0, "day": 86400.0, "days": 86400.0}
+
+
+def _seconds(t: np.ndarray, path: Path) -> np.ndarray:
+    """The time coordinate in seconds (from its units, read undecoded)."""
+    import xarray as xr
+
+    with xr.open_dataset(path, decode_times=False) as ds:
+        units = str(ds["eta"][ds["eta"].dims[0]].attrs.get("units", "s")).strip()
+    unit = units.split(" since ")[0].strip().lower()
+    if unit not in _SECONDS:
+        raise ValueError(f"eta_file: {path.name}: time units '{units}' are not seconds, minutes, hours or days")
+    return (t - (t[0] if " since " in units else 0.0)) * _SECONDS[unit]
+
+
+def read_bathymetry_file(path: Path) -> tuple[np.ndarray, np.ndarray]:
+    """CSV with header x_m, depth_m (or 2 unnamed columns), or netCDF with depth_m/h over the coordinate x."""
     if path.suffix.lower() in (".nc", ".nc4", ".cdf"):
         import xarray as xr
 
@@ -397,7 +462,7 @@ def _read_bathymetry_file(path: Path) -> tuple[np.ndarray, np.ndarray]:
             if var not in ds:
                 raise ValueError(f"bathymetry_file: {path.name} has no variable 'depth_m' or 'h'")
             d = ds[var]
-            return np.asarray(d[d.dims[0]], dtype=float), np.asarray(d, dtype=float)
+            return _coordinate(d, path, "bathymetry_file"), np.asarray(d, dtype=float)
     a = _read_two_columns(path, "bathymetry_file")
     return a[:, 0], a[:, 1]
 

@@ -83,7 +83,7 @@
 name: goda_vertical_wall
 description: Seed §3.2 (Gotoh et al. 2005) overtopping of a vertical wall at h = 0.15 m on a 1/30 slope, crest 2.5 cm above SWL, regular T = 1.6 s, H0 = 11.6 cm
 far_field:
-  duration_s: 25.0
+  duration_s: 38.0   # the stroke window's end + the drift filter's T_d (coupling.pipeline.drift_period; 25.0 s before 2026-12-25)
   x_min_m: 0.0
   x_max_m: 20.5
   dx_m: 0.025

@@ -59,7 +59,7 @@
 name: goda_vertical_wall_irregular
 description: Irregular (JONSWAP) variant of goda_vertical_wall, Hm0 = H0 x Ks = 0.1065 m at 0.5 m depth (H0 = 11.6 cm), Tp = 1.6 s, ~50 waves
 far_field:
-  duration_s: 96.0
+  duration_s: 106.0   # the stroke window's end + the drift filter's T_d (coupling.pipeline.drift_period; 96.0 s before 2026-12-25)
   x_min_m: 0.0
   x_max_m: 20.5
   dx_m: 0.025

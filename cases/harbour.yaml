@@ -114,7 +114,7 @@
 name: harbour
 description: Prototype harbour seawall transect, 12 m offshore, 1/40 foreshore, vertical seawall at h = 4.2 m with Rc = 1.5 m, apron and drainage weir; JONSWAP Hm0 = 2.5 m, Tp = 9 s
 far_field:
-  duration_s: 170.0
+  duration_s: 233.0   # the stroke window's end + the drift filter's T_d (coupling.pipeline.drift_period; 170.0 s before 2026-12-25)
   x_min_m: 0.0
   x_max_m: 700.0
   dx_m: 1.0

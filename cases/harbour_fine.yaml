@@ -66,7 +66,7 @@
 name: harbour_fine
 description: Production resolution (d0 = 0.15 m, ~100 waves) of the prototype harbour seawall transect, 12 m offshore, 1/40 foreshore, vertical seawall at h = 4.2 m with Rc = 1.5 m, apron and drainage weir; JONSWAP Hm0 = 2.5 m, Tp = 9 s
 far_field:
-  duration_s: 990.0
+  duration_s: 1043.0   # the stroke window's end + the drift filter's T_d (coupling.pipeline.drift_period; 990.0 s before 2026-12-25)
   x_min_m: 0.0
   x_max_m: 700.0
   dx_m: 0.5

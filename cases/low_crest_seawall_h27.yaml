@@ -55,7 +55,7 @@
 name: low_crest_seawall_h27
 description: Seed §3.2 (Gotoh et al. 2006) low-crest seawall with a large drainage channel on top, h = 0.65 m offshore, regular T = 1.9 s, H0 = 27 cm (case 2)
 far_field:
-  duration_s: 30.0
+  duration_s: 43.0   # the stroke window's end + the drift filter's T_d (coupling.pipeline.drift_period; 30.0 s before 2026-12-25)
   x_min_m: 0.0
   x_max_m: 19.5
   dx_m: 0.025

@@ -117,6 +117,14 @@ def wavelength(period_s, h, g: float = G):
     return 2.0 * np.pi / wavenumber(2.0 * np.pi / np.asarray(period_s, dtype=float), h, g)
 
 
+def group_velocity(period_s, h, g: float = G):
+    """Linear group velocity c_g = (omega / k) (1 + 2kh / sinh 2kh) / 2 [m/s] for a period [s] in depth h [m]."""
+    omega = 2.0 * np.pi / np.asarray(period_s, dtype=float)
+    k = wavenumber(omega, h, g)
+    kh2 = 2.0 * k * np.asarray(h, dtype=float)
+    return 0.5 * omega / k * (1.0 + kh2 / np.sinh(kh2))
+
+
 def biesel_piston(kh):
     """Biesel piston-wavemaker transfer function H/S = 2 (cosh 2kh - 1)/(sinh 2kh + 2kh).
 

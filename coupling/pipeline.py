@@ -45,7 +45,7 @@ import xarray as xr
 
 from coupling.errors import SceneError
 from coupling.formulas import wavenumber
-from coupling.stroke import build_stroke, check_stroke_fits, check_stroke_flat_bed
+from coupling.stroke import DEFAULT_DRIFT_PERIODS, build_stroke, check_stroke_fits, check_stroke_flat_bed
 from mps.wavemaker import scene_flat_room
 
 __all__ = ["run_nest", "check_far_field_isolated", "wall_layers_for", "near_field_depth_at_paddle"]
@@ -87,6 +87,20 @@ def check_far_field_isolated(far: Any, nest: Any) -> list[str]:
             notes.append(f"far-field right sponge is {width:.3g} m = {width / L:.2f} wavelengths (< 1): "
                          "its residual reflection reaches the section")
     return notes
+
+
+def drift_period(far: Any, nest: Any) -> float | None:
+    """The drift filter's cut-off period T_d [s] as the scene gives it (None without the drift correction, or
+    when it comes from a record's spectrum only): ``nest.drift_period_s``, else DEFAULT_DRIFT_PERIODS x the far
+    field's wave period (regular) or peak period (irregular).  The stroke takes its T_d from the record's peak
+    period (coupling.stroke.build_stroke), which for an irregular sea may differ from the scene's."""
+    if not nest.drift_correction:
+        return None
+    if nest.drift_period_s is not None:
+        return float(nest.drift_period_s)
+    w = far.wavemaker
+    period = getattr(w, "period_s", None) or getattr(w, "tp_s", None)
+    return None if period is None else DEFAULT_DRIFT_PERIODS * float(period)
 
 
 def near_field_depth_at_paddle(nf: Any) -> float:
@@ -148,6 +162,12 @@ def check_nest(scene: Any) -> tuple[list[str], float, float, np.ndarray]:
     if t1 > far.duration_s + 1e-9:
         raise ValueError(f"nest.t_start_s: the stroke window {t0:g} … {t1:g} s ends after the far field "
                          f"(far_field.duration_s = {far.duration_s:g} s)")
+    Td = drift_period(far, nest)
+    if Td is not None and far.duration_s < t1 + Td - 1e-9:
+        raise ValueError(f"far_field.duration_s: {far.duration_s:g} s leaves {far.duration_s - t1:.4g} s of record "
+                         f"after the stroke window ({t0:g} … {t1:g} s), and the drift filter needs its cut-off period "
+                         f"T_d = {Td:.3g} s there (nest.drift_period_s; its wall velocity would be a few % off and "
+                         f"the paddle would walk in the last T_d): set it to at least {math.ceil(t1 + Td):g} s")
     xs = next(s.x_m for s in far.sections if s.name == nest.section)
     h_sec = float(far.depth_at(xs))
     h_nf = near_field_depth_at_paddle(nf)

@@ -9,8 +9,9 @@
   (resolved scene JSON) gives the nest window, the still-water level and the far-field bathymetry;
 * ``DIR/far_field/probes.nc`` and ``DIR/far_field/sections.nc`` (far field, optional): the incident
   waves at the toe.  The toe series is the far-field gauge named ``toe`` (argument), else the
-  coupling section; it is cut to the nest window (far-field time t_start_s … t_start_s + duration),
-  so Hm0 and T_m-1,0 are those of the waves that drove the near field, with no structure in them
+  coupling section (a ``toe`` given that is neither is refused); it is cut to the q window (far-field time
+  t_start_s + t_skip … t_start_s + t_end, below), so Hm0 and T_m-1,0 are those of the waves whose overtopping
+  is measured, with no structure in them
   (the far field has none, see coupling.pipeline);
 * ``DIR/snapshots/particles_*.nc`` (optional): up to four particle snapshots are plotted.
 
@@ -32,7 +33,9 @@ the paddle's volume make-up).  With the runner's cost attributes (coupling.runne
 run's cost (:func:`run_cost`); a sweep's report adds ``accuracy_cost.csv`` (:func:`accuracy_cost_rows`).
 
 Simulated q: the cumulative volume V(t) over the analysis window [t_skip, t_end] (t_skip default:
-the larger of the nest ramp and 20 % of the record), q = (V(t_end) - V(t_skip)) / (t_end - t_skip).
+the larger of 20 % of the record and the nest ramp plus the time the waves take from the paddle to the farthest
+counter, :func:`arrival_s`), q = (V(t_end) - V(t_skip)) / (t_end - t_skip).  The toe's Hm0, T_m-1,0 and regular
+H are measured over the same window (far-field time t_start_s + t_skip … t_start_s + t_end).
 Interval: the window is cut into consecutive "waves" of length T_m-1,0 (T_p of the near-field gauge
 if there is no far field); the per-wave volumes are resampled with replacement (2000 times, fixed
 seed) and the 2.5 / 97.5 % quantiles of their mean, divided by the wave length in time, bound q.
@@ -46,7 +49,7 @@ Which wave height and period the formulas get (column ``wave_basis`` of the tabl
   with ``regular=True`` / ``--regular``): a regular train of height H has Hm0 = sqrt(2) H (plus its
   harmonics), while the formulas, fitted to irregular waves, are applied to regular waves with
   H1/3 = Hm0 = H (e.g. Goda's laboratory practice, seed §3.2).  So H is measured on the toe series
-  as the mean crest-to-trough height over the whole wave periods of the nest window
+  as the mean crest-to-trough height over the whole wave periods of the q window
   (:func:`regular_wave_height`; period = the wavemaker's ``period_s``) and passed to both formulas
   as Hm0 / H1/3, with T = the wavemaker period as T_m-1,0 (a nonlinear toe record's spectral
   T_m-1,0 is shortened by its harmonics).  The per-wave split of the bootstrap uses T too;
@@ -80,7 +83,8 @@ from typing import Any
 import numpy as np
 import xarray as xr
 
-from coupling.formulas import G, eurotop2018_vertical, goda2009_vertical, goda_wall_pressure, spectral_parameters
+from coupling.formulas import (G, eurotop2018_vertical, goda2009_vertical, goda_wall_pressure, group_velocity,
+                               spectral_parameters)
 
 __all__ = ["make_report", "make_sweep_report", "analyse_run", "pool", "overtopping_rate", "OvertoppingRate",
            "regular_wave_height", "register_cli"]
@@ -265,33 +269,104 @@ def _scene(*dss) -> dict:
 
 def _toe_series(far_probes, far_sections, scene: dict, toe: str | None):
     """(name, t, eta, h, x) of the far-field toe series, or None."""
-    if far_probes is not None and "gauge" in far_probes.dims:
-        names = [str(g) for g in far_probes["gauge"].values]
-        want = toe or "toe"
-        if want in names:
-            g = far_probes.sel(gauge=want)
-            return want, g.time.values, g.eta.values, float(g.h), float(g.x)
-    if far_sections is not None:
-        names = [str(s) for s in far_sections["section"].values]
-        want = toe if toe in names else (scene.get("nest") or {}).get("section")
-        if want in names:
-            s = far_sections.sel(section=want)
-            return want, s.time.values, s.eta.values, float(s.h), float(s.x)
-    if toe:
-        raise ValueError(f"toe '{toe}' is neither a far-field gauge nor a coupling section")
+    gauges = [str(g) for g in far_probes["gauge"].values] if far_probes is not None and "gauge" in far_probes.dims \
+        else []
+    sections = [str(s) for s in far_sections["section"].values] if far_sections is not None else []
+    if toe and toe not in gauges and toe not in sections:  # a given toe is never replaced by another series
+        raise ValueError(f"toe '{toe}' is neither a far-field gauge ({', '.join(gauges) or 'none'}) nor a "
+                         f"coupling section ({', '.join(sections) or 'none'})")
+    want = toe or "toe"
+    if want in gauges:
+        g = far_probes.sel(gauge=want)
+        return want, g.time.values, g.eta.values, float(g.h), float(g.x)
+    want = toe or (scene.get("nest") or {}).get("section")
+    if want in sections:
+        s = far_sections.sel(section=want)
+        return want, s.time.values, s.eta.values, float(s.h), float(s.x)
     return None
 
 
-def _slope(scene: dict, x_toe: float, L: float) -> float | None:
-    bathy = (scene.get("far_field") or {}).get("bathymetry")
-    if not bathy:
+def _profile(scene: dict, far_dir: Path | None = None) -> tuple[np.ndarray, np.ndarray] | None:
+    """The far field's bathymetry points (x, depth): the scene's inline list, else its ``bathymetry_file`` (read
+    as the far field reads it), else the depths the far field wrote (``far_dir/farfield.nc``); None if none of
+    them can be read."""
+    far = scene.get("far_field") or {}
+    if far.get("bathymetry"):
+        a = np.asarray(far["bathymetry"], dtype=float).reshape(-1, 2)
+        return a[:, 0], a[:, 1]
+    if far.get("bathymetry_file"):
+        from boussinesq.options import read_bathymetry_file
+
+        try:
+            return read_bathymetry_file(Path(far["bathymetry_file"]))
+        except (OSError, ValueError):
+            pass
+    ds = _open(far_dir / "farfield.nc") if far_dir is not None else None
+    if ds is not None and "h" in ds:
+        return np.asarray(ds["x"], dtype=float), np.asarray(ds["h"], dtype=float)
+    return None
+
+
+def _slope(scene: dict, x_toe: float, L: float, far_dir: Path | None = None) -> float | None:
+    """Mean seabed slope over the wavelength L seaward of the toe (0 or more), from :func:`_profile`."""
+    prof = _profile(scene, far_dir)
+    if prof is None:
         return None
-    a = np.asarray(bathy, dtype=float).reshape(-1, 2)
+    a = np.column_stack(prof)
     h = lambda x: float(np.interp(x, a[:, 0], a[:, 1]))  # noqa: E731
     x0 = max(float(a[0, 0]), x_toe - L)
     if x_toe - x0 <= 0:
         return None
     return max(0.0, (h(x0) - h(x_toe)) / (x_toe - x0))
+
+
+def _toe_spectrum(tt, ee, ta: float, tb: float):
+    """spectral_parameters of the toe series over [ta, tb] (far-field time), None with fewer than 8 samples."""
+    sel = (tt >= ta - 1e-9) & (tt <= tb + 1e-9)
+    if sel.sum() < 8:
+        return None
+    return spectral_parameters(ee[sel], float(np.median(np.diff(tt[sel]))))
+
+
+def _section_depth(far_sections, nest: dict) -> float | None:
+    """Still-water depth at the coupling section (the paddle's), from the far field's sections.nc."""
+    name = nest.get("section")
+    if far_sections is None or name not in [str(s) for s in far_sections["section"].values]:
+        return None
+    return float(far_sections.sel(section=name).h)
+
+
+def arrival_s(x_paddle: float, x_far: float, h_paddle: float, h_wall: float, T: float) -> float:
+    """Time [s] a linear wave group of period T takes from the paddle face at x_paddle to x_far, over a depth
+    going linearly from h_paddle to h_wall: the integral of dx / c_g (64 intervals)."""
+    if not x_far > x_paddle:
+        return 0.0
+    s = np.linspace(0.0, 1.0, 65)
+    inv = 1.0 / group_velocity(T, h_paddle + (h_wall - h_paddle) * s)
+    return float((x_far - x_paddle) * np.sum(0.5 * (inv[1:] + inv[:-1]) * np.diff(s)))
+
+
+def _paddle_face_x(scene: dict) -> float | None:
+    reg = (((scene.get("near_field") or {}).get("wavemaker") or {}).get("region")) or {}
+    if reg.get("box_m"):
+        return float(reg["box_m"][1])
+    if reg.get("polygon_m"):
+        return float(max(p[0] for p in reg["polygon_m"]))
+    return None
+
+
+def _default_skip(scene: dict, probes, counters, t_end: float, T: float | None, h_paddle: float | None,
+                  h_toe: float | None) -> float:
+    """Start of the default q window [s]: the larger of (the nest ramp + the time the waves take from the paddle
+    to the farthest counter, :func:`arrival_s` at the period T and the paddle's and toe's depths) and 20 % of the
+    record.  Without a paddle, depths or period the travel time is left out."""
+    ramp = float((scene.get("nest") or {}).get("ramp_s", 0.0) or 0.0)
+    xp = _paddle_face_x(scene)
+    xs = [float(probes[c].attrs["x_m"]) for c in counters if "x_m" in probes[c].attrs]
+    travel = 0.0
+    if xp is not None and xs and T and math.isfinite(T) and T > 0 and h_toe and h_toe > 0:
+        travel = arrival_s(xp, max(xs), h_paddle if h_paddle and h_paddle > 0 else h_toe, h_toe, T)
+    return min(max(ramp + travel, 0.2 * t_end), t_end)
 
 
 def _fmt(v, spec=".4g"):
@@ -353,7 +428,7 @@ class RunAnalysis:
     t_end: float
     t0: float  # far-field time of near-field t = 0
     toe_name: str | None
-    Hm0: float | None  # spectral, at the toe, over the nest window
+    Hm0: float | None  # spectral, at the toe, over the q window
     Tm10: float | None
     basis: str  # "irregular", "regular" or "given (...)"
     H_used: float | None  # height and period handed to the formulas
@@ -667,7 +742,7 @@ def analyse_run(out_dir: str | Path, *, toe: str | None = None, freeboard_m: flo
     t_nf = probes["time"].values.astype(float)
     t_end = float(t_nf[-1])
 
-    # ---- incident waves at the toe (far field, nest window)
+    # ---- incident waves at the toe (far field, over the q window)
     t0 = float(nest.get("t_start_s", 0.0) or 0.0)
     toe_s = _toe_series(far_probes, far_sections, scene, toe)
     toe_name = toe_x = None
@@ -681,19 +756,26 @@ def analyse_run(out_dir: str | Path, *, toe: str | None = None, freeboard_m: flo
         T_reg = float(wm_scene["period_s"])
     H_reg = None
     n_reg = 0
+    t_skip = skip_s
     if toe_s is not None:
         toe_name, tt, ee, hh, toe_x = toe_s
-        sel = (tt >= t0 - 1e-9) & (tt <= t0 + t_end + 1e-9)
-        if sel.sum() >= 8:
-            dt = float(np.median(np.diff(tt[sel])))
-            sp = spectral_parameters(ee[sel], dt)
+        h_toe = hh if h_toe is None else h_toe
+        if t_skip is None:  # the default q window needs the period: take it over the whole nest window first
+            T_all = _toe_spectrum(tt, ee, t0, t0 + t_end)
+            T_arr = period_s or (T_reg if regular else None) or tm10_s or (T_all.Tm10_s if T_all else None)
+            t_skip = _default_skip(scene, probes, counters, t_end, T_arr, _section_depth(far_sections, nest),
+                                   h_toe)
+        # the toe series over the q window [t_skip, t_end] (far-field time + t0): the waves whose overtopping
+        # is measured, not the ramp and the first waves on their way to the wall
+        sp = _toe_spectrum(tt, ee, t0 + t_skip, t0 + t_end)
+        if sp is not None:
             Hm0 = sp.Hm0_m if Hm0 is None else Hm0
             Tm10 = sp.Tm10_s if Tm10 is None else Tm10
             if regular:
                 if T_reg is None:
                     T_reg = sp.Tp_s
-                H_reg, n_reg = regular_wave_height(tt[sel], ee[sel], T_reg, t0, t0 + t_end)
-        h_toe = hh if h_toe is None else h_toe
+                sel = (tt >= t0 + t_skip - 1e-9) & (tt <= t0 + t_end + 1e-9)
+                H_reg, n_reg = regular_wave_height(tt[sel], ee[sel], T_reg, t0 + t_skip, t0 + t_end)
     # height and period handed to the formulas, and how they were obtained
     if regular:
         if H_reg is None or not math.isfinite(H_reg):
@@ -724,9 +806,10 @@ def analyse_run(out_dir: str | Path, *, toe: str | None = None, freeboard_m: flo
             wave_T = max(t_end / 10, 1e-6)
     slope = seabed_slope
     if slope is None and toe_x is not None and T_used:
-        slope = _slope(scene, toe_x, G * T_used ** 2 / (2 * math.pi))
+        slope = _slope(scene, toe_x, G * T_used ** 2 / (2 * math.pi), out_dir / "far_field")
     swl = _swl(scene)
-    t_skip = skip_s if skip_s is not None else max(float(nest.get("ramp_s", 0.0) or 0.0), 0.2 * t_end)
+    if t_skip is None:  # no toe record
+        t_skip = _default_skip(scene, probes, counters, t_end, wave_T, _section_depth(far_sections, nest), h_toe)
 
     # ---- per counter
     rows = []

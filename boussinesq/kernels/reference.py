@@ -128,12 +128,14 @@ def add_sponge(eta, P, sig_eta, sig_p, i0, reta, rP):
     return reta, rP
 
 
-def add_source(eta, P, h, shape, amp, i0, reta, rP):
+def add_source(eta, P, h, shape, amp, i0, h_dry, reta, rP):
     f = amp @ shape
     s = slice(i0, i0 + shape.shape[1])
     reta = reta.copy(); rP = rP.copy()
     reta[s] += f
-    rP[s] += f * P[s] / (h[s] + eta[s])
+    H = h[s] + eta[s]
+    wet = H > h_dry
+    rP[s] += np.where(wet, f * P[s] / np.where(wet, H, 1.0), 0.0)
     return reta, rP
 
 

@@ -20,10 +20,11 @@ def add_sponge(eta, P, sig_eta, sig_p, i0, reta, rP):
 
 
 @njit(cache=True)
-def add_source(eta, P, h, shape, amp, i0, reta, rP):
+def add_source(eta, P, h, shape, amp, i0, h_dry, reta, rP):
     """Wei, Kirby & Sun (1999) internal source, eq. (13)/(22): f_i = sum_n amp_n shape_{n,i}, with
     shape_{n,i} = exp(-beta_n (x_i - x_s)^2) and amp_n = D_n sin(omega_n t + phi_n) (ramp included).
-    eta_t += f; P_t += (P/H) f (the added mass carries the local velocity, so u is not forced)."""
+    eta_t += f; P_t += (P/H) f (the added mass carries the local velocity, so u is not forced), H = h + eta;
+    a cell with H <= h_dry (wet-dry's min_depth_m; 0 without wet-dry) has u = 0, so P_t gets nothing there."""
     nc = shape.shape[0]
     m = shape.shape[1]
     for j in range(m):
@@ -32,7 +33,9 @@ def add_source(eta, P, h, shape, amp, i0, reta, rP):
             s += amp[k] * shape[k, j]
         i = i0 + j
         reta[i] += s
-        rP[i] += s * P[i] / (h[i] + eta[i])
+        H = h[i] + eta[i]
+        if H > h_dry:
+            rP[i] += s * P[i] / H
 
 
 @njit(cache=True)

@@ -173,8 +173,17 @@ def test_terms_match_reference(state):
     shape = rng.random((3, 12))
     amp = rng.standard_normal(3)
     re, rp = re0.copy(), rp0.copy()
-    terms.add_source(s["eta"], s["P"], s["h"], shape, amp, 7, re, rp)
-    er, pr = ref.add_source(s["eta"], s["P"], s["h"], shape, amp, 7, re0, rp0)
+    terms.add_source(s["eta"], s["P"], s["h"], shape, amp, 7, 0.0, re, rp)
+    er, pr = ref.add_source(s["eta"], s["P"], s["h"], shape, amp, 7, 0.0, re0, rp0)
+    np.testing.assert_allclose(re, er, rtol=1e-13); np.testing.assert_allclose(rp, pr, rtol=1e-13)
+    # wet-dry: cells with H = h + eta at or below h_dry (here some dry at H = 0 exactly) get no momentum source
+    eta_d = s["eta"].copy()
+    eta_d[7:10] = -s["h"][7:10]
+    eta_d[10] = -s["h"][10] + 1e-5
+    re, rp = re0.copy(), rp0.copy()
+    terms.add_source(eta_d, s["P"], s["h"], shape, amp, 7, 1e-4, re, rp)
+    er, pr = ref.add_source(eta_d, s["P"], s["h"], shape, amp, 7, 1e-4, re0, rp0)
+    assert np.all(np.isfinite(rp)) and np.array_equal(rp[7:11], rp0[7:11])
     np.testing.assert_allclose(re, er, rtol=1e-13); np.testing.assert_allclose(rp, pr, rtol=1e-13)
     re, rp = re0.copy(), rp0.copy()
     terms.add_friction(s["eta"], s["u"], s["h"], 0.01, re, rp)

@@ -41,6 +41,15 @@ def test_valid_minimal():
     (dict(wavemaker={"type": "regular", "x_m": 5, "period_s": 2, "height_m": 0.01}, section_interval_s=0.5),
      "fewer than 20 samples"),
     (dict(reconstruction="weno3"), "Input should be 'muscl' or 'weno5'"),
+    # a step in depth 1 mm long: the dispersive equations let less through as dx shrinks
+    (dict(bathymetry=[[0, 0.5], [10, 0.5], [10.001, 0.1], [20, 0.1]]),
+     "bathymetry: the bed slopes 1:0.0025 between x = 10 and 10.001 m; the nwogu equations assume a mild slope"),
+    (dict(bathymetry=[[0, 0.5], [10, 0.5], [10.2, 0.1], [20, 0.1]], equations="fully_nonlinear"),
+     "the bed slopes 1:0.5"),
+    # above Miche's limit at the source (0.142 L tanh kh = 0.307 m at h = 0.4 m, T = 2 s)
+    (dict(wavemaker={"type": "regular", "x_m": 5, "period_s": 2, "height_m": 0.32}),
+     "wavemaker.height_m: 0.32 m is above the breaking limit 0.3"),
+    (dict(wavemaker={"type": "jonswap", "x_m": 5, "tp_s": 2, "hs_m": 0.32}), "wavemaker.hs_m: 0.32 m is above"),
 ])
 def test_bad_input_raises(kw, msg):
     with pytest.raises(ValidationError) as e:
@@ -53,6 +62,11 @@ def test_kh_beyond_validity_warns_with_error():
         make(wavemaker={"type": "regular", "x_m": 5, "period_s": 0.4, "height_m": 0.01})
     with pytest.warns(UserWarning, match="nswe validity"):
         make(equations="nswe", wavemaker={"type": "regular", "x_m": 5, "period_s": 2.0, "height_m": 0.01})
+
+
+def test_a_one_to_one_slope_and_a_step_for_nswe_pass():
+    make(bathymetry=[[0, 0.5], [10, 0.5], [10.4, 0.1], [20, 0.1]])
+    make(bathymetry=[[0, 0.5], [10, 0.5], [10.001, 0.1], [20, 0.1]], equations="nswe")
 
 
 def test_bathymetry_file_csv(tmp_path):
@@ -136,3 +150,49 @@ def test_non_finite_numbers_are_refused(kw, msg):
 def test_ints_for_floats_and_lists_for_tuples_still_validate():
     f = make(duration_s=10, bathymetry=[[0, 1], [20, 1]])
     assert f.duration_s == 10.0 and f.profile()[1].tolist() == [1.0, 1.0]
+
+
+def _nc_record(path, coord=True, dim="time", units="s"):
+    import xarray as xr
+
+    t = 0.05 * np.arange(1200)
+    eta = 0.005 * np.sin(2 * math.pi * t / 1.5)
+    coords = {dim: (dim, t + (1000.0 if " since " in units else 0.0), {"units": units})} if coord else {}
+    xr.Dataset({"eta": (dim, eta)}, coords=coords).to_netcdf(path)
+    return path
+
+
+@pytest.mark.parametrize("kw, t_last, f_max", [
+    (dict(), 59.95, 2.0),
+    (dict(dim="t"), 59.95, 2.0),  # the record's dimension need not be called 'time'
+    (dict(units="seconds since 2026-01-01 00:00:00"), 59.95, 2.0),  # CF time: seconds from the first sample
+    (dict(units="minutes"), 59.95 * 60, 0.1),
+])
+def test_a_netcdf_eta_record_is_read_in_seconds(tmp_path, kw, t_last, f_max):
+    f = make(wavemaker={"type": "time_series", "x_m": 5.0, "eta_file": _nc_record(tmp_path / "r.nc", **kw),
+                        "f_min_hz": 0.001, "f_max_hz": f_max})
+    t, eta = f.wavemaker.record()
+    assert t[0] == 0.0 and t[-1] == pytest.approx(t_last) and eta.size == 1200
+
+
+def test_netcdf_files_without_a_coordinate_are_refused(tmp_path):
+    import xarray as xr
+
+    with pytest.raises(ValidationError, match=r"eta_file: r.nc: 'eta' has no coordinate variable 'time'"):
+        make(wavemaker={"type": "time_series", "x_m": 5.0, "eta_file": _nc_record(tmp_path / "r.nc", coord=False),
+                        "f_min_hz": 0.2, "f_max_hz": 2.0})
+    p = tmp_path / "b.nc"
+    xr.Dataset({"depth_m": ("x", np.full(41, 0.4))}).to_netcdf(p)  # 41 samples meant for 0 ... 20 m
+    with pytest.raises(ValueError, match=r"bathymetry_file: b.nc: 'depth_m' has no coordinate variable 'x'"):
+        make(bathymetry=None, bathymetry_file=p).profile()
+
+
+def test_a_time_series_sponge_is_tuned_to_the_records_peak_period(tmp_path):
+    """Its default strength and width in wavelengths come from the record's peak period (1.5 s here), as a
+    regular wave's come from its period -- not from 1 / f_min_hz (0.05 Hz: a sponge ten times too weak)."""
+    ts = make(wavemaker={"type": "time_series", "x_m": 5.0, "eta_file": _nc_record(tmp_path / "r.nc"),
+                         "f_min_hz": 0.05, "f_max_hz": 2.0}, sponges={"right": {"width_wavelengths": 1.5}})
+    reg = make(wavemaker={"type": "regular", "x_m": 5.0, "period_s": 1.5, "height_m": 0.01},
+               sponges={"right": {"width_wavelengths": 1.5}})
+    assert ts.periods()[0] == pytest.approx(1.5)
+    assert ts.sponge_extent("right") == pytest.approx(reg.sponge_extent("right"))

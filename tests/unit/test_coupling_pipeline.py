@@ -22,7 +22,7 @@ D0 = 0.02
 
 
 def scene_dict(**over):
-    far = dict(duration_s=12.0, x_min_m=0.0, x_max_m=20.0, dx_m=0.05,
+    far = dict(duration_s=20.0, x_min_m=0.0, x_max_m=20.0, dx_m=0.05,
                bathymetry=[[0.0, H], [20.0, H]],
                wavemaker=dict(type="regular", x_m=3.0, period_s=T, height_m=2 * AMP),
                sponges=dict(left=dict(width_m=2.0), right=dict(width_m=4.0)),
@@ -151,7 +151,11 @@ def test_far_field_divergence_stops_before_the_coupler(tmp_path):
     (dict(far__sponges=dict(left=dict(width_m=2.0))), "far_field.sponges.right: missing"),
     (dict(far__sponges=dict(right=dict(width_m=8.0))), "seaward of the coupling section"),
     (dict(nest__section="harbour"), "nest.section: 'harbour' is not one of far_field.sections (toe)"),
-    (dict(nest__t_start_s=8.0), "ends after the far field"),
+    (dict(nest__t_start_s=16.0), "ends after the far field"),
+    # the window ends at 14 s, T_d = 8 T = 9.6 s: 3.6 s short
+    (dict(nest__t_start_s=8.0), "far_field.duration_s: 20 s leaves 5.998 s of record after the stroke window "
+                                "(8 … 14.002 s), and the drift filter needs its cut-off period T_d = 9.6 s there"),
+    (dict(nest__t_start_s=8.0, nest__drift_period_s=7.0), "needs its cut-off period T_d = 7 s there"),
     (dict(far__wavemaker=dict(type="regular", x_m=15.0, period_s=T, height_m=0.02)), "not seaward"),
     (dict(near__wavemaker=dict(region=dict(box_m=[-0.1, 0.0, 0.0, 0.45]), still_water_level_m=0.2,
                                max_back_m=0.2, max_forward_m=0.2)), "differs from the far-field depth"),
@@ -163,6 +167,11 @@ def test_bad_nest_refused_before_anything_is_written(tmp_path, over, words):
     msg = str(e.value)
     assert msg.startswith("nest.yaml: ") and words in msg and "\n" not in msg
     assert not (tmp_path / "out").exists()
+
+
+def test_the_drift_filters_margin_is_asked_only_of_a_drift_corrected_stroke(tmp_path):
+    s = _run(make_scene(nest__t_start_s=8.0, nest__drift_correction=False), tmp_path)
+    assert s["diverged"] is None and (tmp_path / "stroke.nc").is_file()
 
 
 def test_stroke_that_does_not_fit_names_the_extra_room(tmp_path):

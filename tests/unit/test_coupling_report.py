@@ -82,8 +82,8 @@ def test_report_on_synthetic_run(tmp_path):
         rows = list(csv.DictReader(f))
     assert len(rows) == 1 and rows[0]["counter"] == "crest"
     r = rows[0]
-    # incident waves: far-field toe gauge over the nest window
-    sel = (tf >= T_START - 1e-9) & (tf <= T_START + DUR + 1e-9)
+    # incident waves: far-field toe gauge over the q window [max(ramp, 0.2 * 60) = 12 s, 60 s] (far-field time + 10)
+    sel = (tf >= T_START + 12.0 - 1e-9) & (tf <= T_START + DUR + 1e-9)
     sp = spectral_parameters(eta_f[sel], TW / 40)
     assert float(r["Hm0_toe_m"]) == pytest.approx(sp.Hm0_m, rel=1e-9)
     assert float(r["Tm10_toe_s"]) == pytest.approx(sp.Tm10_s, rel=1e-9)
@@ -122,6 +122,85 @@ def test_report_overrides_and_errors(tmp_path):
     ds.drop_vars("crest").to_netcdf(d2 / "probes.nc")
     with pytest.raises(ValueError, match="no overtopping counter"):
         make_report(d2)
+
+
+def _rescene(d, update_scene=None, counter_attrs=None):
+    """Rewrite the synthetic run's probes.nc with its scene and counter attributes changed."""
+    ds = xr.open_dataset(d / "probes.nc").load()
+    ds.close()
+    sc = json.loads(ds.attrs["scene"])
+    if update_scene:
+        update_scene(sc)
+    ds.attrs["scene"] = json.dumps(sc)
+    ds["crest"].attrs.update(counter_attrs or {})
+    ds.to_netcdf(d / "probes.nc")
+
+
+def test_default_q_window_waits_for_the_waves_to_reach_the_counter(tmp_path):
+    """The ramp alone is not enough: the first waves still travel from the paddle to the counter.  With a paddle
+    face at x = 0 and the counter at 12 m (depth 0.15 m at the toe; no section depth in the run, so 0.15 m all the
+    way), the default window starts at ramp + 12 m / c_g(1.6 s, 0.15 m)."""
+    from coupling.formulas import group_velocity
+    from coupling.report import analyse_run
+
+    t, V, tf, eta_f = _write_run(tmp_path, np.full(37, 1e-4))
+
+    def paddle(sc):
+        sc["near_field"]["wavemaker"]["region"] = {"box_m": [-0.1, 0.0, 0.0, 0.3], "polygon_m": None}
+
+    _rescene(tmp_path, paddle, {"x_m": 12.0})
+    a = analyse_run(tmp_path)
+    # the period: the toe's T_m-1,0 over the whole nest window (the q window is what is being found)
+    sel = (tf >= T_START - 1e-9) & (tf <= T_START + DUR + 1e-9)
+    T = spectral_parameters(eta_f[sel], TW / 40).Tm10_s
+    travel = 12.0 / float(group_velocity(T, H_TOE))
+    assert travel == pytest.approx(11.06, abs=0.01)
+    assert a.t_skip == pytest.approx(4.0 + travel, rel=1e-9)  # 15.1 s, past 0.2 x 60 = 12 s
+    expected = (np.interp(DUR, t, V) - np.interp(a.t_skip, t, V)) / (DUR - a.t_skip)
+    assert a.rows[0]["rate"].q_m3_s_m == pytest.approx(expected, rel=1e-12)
+    assert analyse_run(tmp_path, skip_s=5.0).t_skip == 5.0  # --skip still wins
+
+
+def test_toe_record_is_measured_over_the_q_window(tmp_path):
+    """Larger waves in the part of the record the q window leaves out do not enter the formulas' Hm0."""
+    from coupling.report import analyse_run
+
+    _write_run(tmp_path, np.full(37, 1e-4))
+    with xr.open_dataset(tmp_path / "far_field" / "probes.nc") as ds:
+        ds = ds.load()
+    tf = ds.time.values
+    eta = ds.eta.values.copy()
+    eta[:, tf < T_START + 12.0] *= 3.0  # the ramp and the first 12 s
+    ds["eta"].values[:] = eta
+    ds.to_netcdf(tmp_path / "far_field" / "probes2.nc")
+    (tmp_path / "far_field" / "probes2.nc").replace(tmp_path / "far_field" / "probes.nc")
+    a = analyse_run(tmp_path)
+    sel = (tf >= T_START + 12.0 - 1e-9) & (tf <= T_START + DUR + 1e-9)
+    assert a.Hm0 == pytest.approx(spectral_parameters(eta[0, sel], TW / 40).Hm0_m, rel=1e-9)
+
+
+def test_a_toe_that_is_not_in_the_far_field_is_refused(tmp_path):
+    _write_run(tmp_path, np.full(37, 1e-4))
+    make_report(tmp_path, toe="toe")  # the gauge
+    with pytest.raises(ValueError, match=r"toe 'tow' is neither a far-field gauge \(toe\) nor a coupling section"):
+        make_report(tmp_path, toe="tow")
+
+
+def test_seabed_slope_from_a_bathymetry_file(tmp_path):
+    """A far field given by bathymetry_file gets its slope (and so Goda 2009) as an inline one does."""
+    _write_run(tmp_path, np.full(37, 1e-4))
+    bathy = tmp_path / "bathy.csv"
+    bathy.write_text("x_m,depth_m\n0.0,0.5\n10.5,0.15\n12.0,0.15\n")
+
+    def to_file(sc):
+        sc["far_field"] = {"bathymetry": None, "bathymetry_file": str(bathy)}
+
+    _rescene(tmp_path, to_file)
+    make_report(tmp_path)
+    with open(tmp_path / "report" / "summary.csv") as f:
+        r = next(csv.DictReader(f))
+    assert float(r["seabed_slope"]) == pytest.approx(0.35 / 10.5, rel=1e-9)
+    assert float(r["q_goda2009_m3_s_m"]) > 0
 
 
 def test_report_cli(tmp_path, capsys):
@@ -190,7 +269,7 @@ def test_report_regular_waves_detected_from_scene(tmp_path):
     tf, eta = _write_regular_run(tmp_path)
     make_report(tmp_path)
     r = _row(tmp_path)
-    sel = (tf >= T_START - 1e-9) & (tf <= T_START + DUR + 1e-9)
+    sel = (tf >= T_START + 12.0 - 1e-9) & (tf <= T_START + DUR + 1e-9)  # the q window, as above
     sp = spectral_parameters(eta[sel], TW / 40)
     assert r["wave_basis"] == "regular"
     H = 2 * A1

@@ -118,7 +118,9 @@ class Flume:
     def scene(self, kind: str) -> Scene:
         h, d0 = self.h, self.d0
         top = round(h + 0.2, 6)
-        far = dict(duration_s=self.t_start + self.duration + 2.0, x_min_m=0.0, x_max_m=self.xs + 2 * self.L + 4.0,
+        # the far field runs on T_d = 8 T past the window: the drift filter's margin (coupling.pipeline.drift_period)
+        far = dict(duration_s=self.t_start + self.duration + 2.0 + 8 * self.T,
+                   x_min_m=0.0, x_max_m=self.xs + 2 * self.L + 4.0,
                    dx_m=self.far_dx, bathymetry=[[0.0, h], [self.xs + 2 * self.L + 4.0, h]],
                    wavemaker=dict(type="regular", x_m=3.0, period_s=self.T, height_m=self.Hw, ramp_s=3 * self.T),
                    sponges=dict(left=dict(width_m=2.0), right=dict(width_m=3.0)),

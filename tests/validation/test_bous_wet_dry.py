@@ -50,3 +50,14 @@ def test_solitary_runup_synolakis(equations):
           f"volume drift {m.mass() - v0:.2e} m^2")
     assert abs(R / R_law - 1) < 0.05
     assert abs(m.mass() - v0) < 1e-10
+
+
+def test_a_source_reaching_dry_cells_runs():
+    """The internal source's Gaussian reaching the shore (dry cells, H = 0 exactly after the positivity fix) adds no
+    momentum there instead of dividing by H (a ZeroDivisionError at the first step before 2026-12-25)."""
+    opt = FarField(duration_s=0.5, x_min_m=0, x_max_m=20, dx_m=0.05, wet_dry={},
+                   bathymetry=[[0, 0.5], [8, 0.5], [20, -0.3]], sponges={"left": {"width_m": 3.0}},
+                   wavemaker={"type": "regular", "x_m": 15.4, "period_s": 2.0, "height_m": 0.001})
+    m = BoussinesqModel.from_options(opt)
+    m.run()
+    assert np.all(np.isfinite(m.eta)) and np.all(np.isfinite(m.u))

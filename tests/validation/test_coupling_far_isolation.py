@@ -101,7 +101,7 @@ def test_real_far_field_drives_linear_piston_stroke(tmp_path):
                 walls=[dict(box_m=[-0.3, 2.1, -0.1, 0.0]), dict(box_m=[2.0, 2.1, 0.0, 0.45])],
                 wavemaker=dict(region=dict(box_m=[-0.1, 0.0, 0.0, 0.45]), still_water_level_m=H,
                                max_back_m=0.3, max_forward_m=0.3))
-    scene = Scene.model_validate(dict(name="iso", far_field=far_dict(True), near_field=near,
+    scene = Scene.model_validate(dict(name="iso", far_field=far_dict(True, duration=46.0), near_field=near,
                                       nest=dict(section="toe", wavemaker="piston", t_start_s=24.0, ramp_s=0.0)))
     s = run_nest(scene, tmp_path, scene.model_dump_json(), progress=False, near_factory=_RecordingNear)
     assert s["diverged"] is None
