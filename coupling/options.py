@@ -77,8 +77,9 @@ class Nest(BaseModel):
     drift_period_s: float | None = Field(
         default=None,
         gt=0.0,
-        description="Cut-off period [s] of the drift-correction high-pass. None = 8 x the peak "
-        "period of eta at the section (from its spectrum) over the stroke window.",
+        description="Cut-off period [s] of the drift-correction high-pass. None = 8 x the far field's "
+        "wave period (regular), tp_s (irregular) or the record's peak period (time_series) "
+        "(coupling.pipeline.drift_period). The far field must run on by it after the stroke window.",
     )
     layer_smoothing: int = Field(
         default=1,

@@ -90,16 +90,18 @@ def check_far_field_isolated(far: Any, nest: Any) -> list[str]:
 
 
 def drift_period(far: Any, nest: Any) -> float | None:
-    """The drift filter's cut-off period T_d [s] as the scene gives it (None without the drift correction, or
-    when it comes from a record's spectrum only): ``nest.drift_period_s``, else DEFAULT_DRIFT_PERIODS x the far
-    field's wave period (regular) or peak period (irregular).  The stroke takes its T_d from the record's peak
-    period (coupling.stroke.build_stroke), which for an irregular sea may differ from the scene's."""
+    """The drift filter's cut-off period T_d [s] (None without the drift correction, or without a wave period in
+    the scene): ``nest.drift_period_s``, else DEFAULT_DRIFT_PERIODS x the far field's wave period (regular), peak
+    period ``tp_s`` (irregular) or its record's peak period (time_series).  The stroke is built with it, and
+    :func:`check_nest` asks the far field to run on by it after the stroke window."""
     if not nest.drift_correction:
         return None
     if nest.drift_period_s is not None:
         return float(nest.drift_period_s)
     w = far.wavemaker
     period = getattr(w, "period_s", None) or getattr(w, "tp_s", None)
+    if period is None and hasattr(w, "peak_period"):
+        period = w.peak_period()
     return None if period is None else DEFAULT_DRIFT_PERIODS * float(period)
 
 
@@ -255,7 +257,8 @@ def run_nest(scene: Any, out_dir: str | Path, scene_json: str, progress: bool = 
         stroke = build_stroke(ds, nest.section, nest.wavemaker, z_layers, t0, t1 - t0, ramp_s=nest.ramp_s,
                               drift=nest.drift_correction, smoothing=nest.layer_smoothing,
                               dt=nest.resample_dt_s, ramp_shape=nest.ramp_shape,
-                              drift_period=nest.drift_period_s, piston_correction=nest.piston_correction)
+                              drift_period=drift_period(scene.far_field, nest),
+                              piston_correction=nest.piston_correction)
         check_stroke_fits(stroke, nf.wavemaker.max_back_m, nf.wavemaker.max_forward_m)
         check_stroke_flat_bed(stroke, scene_flat_room(nf))
     except ValueError as exc:

@@ -33,7 +33,9 @@ Pipeline of :func:`build_stroke` (each step documented where it is implemented):
    Gain at period T: 1/(1 + (T/T_d)^4) (0.99976 at T_d = 8 T), no phase shift.  The filter runs on
    the stroke window extended by up to T_d of far-field record on each side; with no record
    beyond the window its edge error grows (a few % of the wave velocity within ~T_d of the ends
-   for a regular wave), so give the far field T_d of spare record after the window;
+   for a regular wave), so give the far field T_d of spare record after the window (the nest pipeline
+   passes T_d = coupling.pipeline.drift_period, 8 x the scene's wave period, and refuses a far field
+   that stops short of it);
 6. ramp r(t) on V_k and eta_target (cosine or tanh, ``ramp``);
 7. X_k = cumulative trapezoid of V_k from X = 0 at t = 0.
 

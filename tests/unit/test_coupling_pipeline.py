@@ -169,6 +169,14 @@ def test_bad_nest_refused_before_anything_is_written(tmp_path, over, words):
     assert not (tmp_path / "out").exists()
 
 
+def test_the_stroke_is_filtered_with_the_scenes_drift_period(tmp_path):
+    """T_d = 8 x the wavemaker's period (9.6 s), the period the margin is checked with -- not 8 x the peak of the
+    window's periodogram, whose bins (1 / 6.002 s apart here) miss the period."""
+    _run(make_scene(), tmp_path)
+    with xr.open_dataset(tmp_path / "stroke.nc") as st:
+        assert st.attrs["drift_period_s"] == pytest.approx(8 * T)
+
+
 def test_the_drift_filters_margin_is_asked_only_of_a_drift_corrected_stroke(tmp_path):
     s = _run(make_scene(nest__t_start_s=8.0, nest__drift_correction=False), tmp_path)
     assert s["diverged"] is None and (tmp_path / "stroke.nc").is_file()
