@@ -111,11 +111,15 @@ def test_harbour_sea_state_pooled(tmp_path, capsys):
     rows = list(csv.DictReader(open(out / "report" / "summary.csv")))
     crest = {r["member"]: r for r in rows if r["counter"] == "q_crest"}
     assert set(crest) == {"pooled", "m000", "m001"}
+    from coupling.report import analyse_run
+
     vol = span = 0.0
     for m in ("m000", "m001"):
         with xr.open_dataset(out / m / "probes.nc") as ds:
             t, V = ds.time.values.astype(float), ds["q_crest"].values.astype(float)
-        t_skip = max(9.0, 0.2 * t[-1])  # the report's default window start (nest ramp 9 s)
+        # the report's default window start: ramp 9 s + the waves' travel to the crest (~10.4 s), past 0.2 x 90 s
+        t_skip = analyse_run(out / m, freeboard_m=1.5).t_skip
+        assert 18.0 < t_skip < 21.0
         vol += np.interp(t[-1], t, V) - np.interp(t_skip, t, V)
         span += t[-1] - t_skip
     q = float(crest["pooled"]["q_sim_m3_s_m"])
