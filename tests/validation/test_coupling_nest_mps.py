@@ -77,7 +77,14 @@ one thread each), the same realisations (CI dt_max 3.9 / 4.0 / 4.1 ms, FULL 2.95
 against the same realisations before the fix (CI: the pooled levels 0.950 / 0.939 flexible, 0.943 / 0.938 Biesel
 piston, 0.889 / 0.892 flux-matched; FULL: the 2026-12-24 line above): the changes (-0.03 ... +0.03) are inside one
 set's scatter, so at kh 1.39 with H = 3-4 d0 the paddle's back face had cost the nest little, unlike the Biesel
-flume at H = 2-3 d0 (+4 % at kh 1, h/d0 20).  MEASURED_CI / MEASURED_FULL of the three files are these sets since.
+flume at H = 2-3 d0 (+4 % at kh 1, h/d0 20).  MEASURED_CI / MEASURED_FULL of the three files are these sets since
+(the Biesel piston's CI level since 2026-12-25: the six realisations of this set and the next).
+2026-12-25, the far field run on by the drift filter's T_d = 8 T after the stroke window (it had stopped 2 s after
+it, so the zero-phase filter ran into the record's end, and the gauges' windows lie in the stroke's last T_d) and the
+stroke filtered at the scene's T_d (new realisations; ``python -m pytest -n0 -s`` / ``-m long -n0 -s -k full``):
+  CI   flexible 1 L 0.933 (0.949, 0.940, 0.911), 2 L 0.947 (0.943, 0.985, 0.914)
+  CI   piston, piston_correction biesel  1 L 0.903 (0.891, 0.922, 0.897), 2 L 0.914 (0.888, 0.929, 0.927)
+  FULL flux-matched piston  1 L 0.902 (0.900, 0.909, 0.898), 2 L 0.889 (0.881, 0.882, 0.905)
 
 Which is closer: the flexible wall, at both gauges in the mean and in every single realisation at 2 L but one
 (dt_max 2.1 ms: 0.904 against the piston's 0.940).  Why: the flux-matched piston feeds only the depth mean of the
