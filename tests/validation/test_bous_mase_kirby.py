@@ -158,9 +158,11 @@ def test_tonelli_petti_breaking_rms(tonelli_petti):
 
 
 @pytest.mark.long
-@pytest.mark.xfail(strict=True, raises=AssertionError, reason="missed: Tonelli-Petti breaking over-predicts Hm0 by "
-                                                             "11 % at h = 2.5 cm (module docstring)")
 def test_tonelli_petti_breaking_every_gauge(tonelli_petti):
+    """Met since 2026-12-25 (a strict xfail before: +11 % at h = 2.5 cm): with the time-series source's sponge tuned
+    to the record's peak period instead of 1 / f_min_hz (boussinesq.options.TimeSeriesWaves.peak_period), RMS 0.074,
+    worst 0.099 -- on the 10 % edge (``python -m pytest -m long -n0 -s tests/validation/test_bous_mase_kirby.py -k
+    tonelli_petti_breaking``)."""
     assert np.abs(errors(tonelli_petti)).max() <= TARGET
 
 
