@@ -118,7 +118,8 @@ class TimeSeriesWaves(_Strict):
                 if "eta" not in ds:
                     raise ValueError(f"eta_file: {p.name} has no variable 'eta'")
                 t = _coordinate(ds["eta"], p, "eta_file")
-                return _seconds(t, p), np.asarray(ds["eta"], dtype=float)
+                units = str(ds["eta"][ds["eta"].dims[0]].attrs.get("units", "s"))
+                return _seconds(t, units, p), np.asarray(ds["eta"], dtype=float)
         a = _read_two_columns(p, "eta_file")
         return a[:, 0], a[:, 1]
 
@@ -440,12 +441,9 @@ _SECONDS = {"s": 1.0, "sec": 1.0, "second": 1.0, "seconds": 1.0, "min": 60.0, "m
             "h": 3600.0, "hour": 3600.0, "hours": 3600.0, "day": 86400.0, "days": 86400.0}
 
 
-def _seconds(t: np.ndarray, path: Path) -> np.ndarray:
-    """The time coordinate in seconds (from its units, read undecoded)."""
-    import xarray as xr
-
-    with xr.open_dataset(path, decode_times=False) as ds:
-        units = str(ds["eta"][ds["eta"].dims[0]].attrs.get("units", "s")).strip()
+def _seconds(t: np.ndarray, units: str, path: Path) -> np.ndarray:
+    """The time coordinate ``t`` (read undecoded) in seconds, from its ``units``."""
+    units = units.strip()
     unit = units.split(" since ")[0].strip().lower()
     if unit not in _SECONDS:
         raise ValueError(f"eta_file: {path.name}: time units '{units}' are not seconds, minutes, hours or days")

@@ -121,15 +121,33 @@ def _write_outputs(model: Any, out_dir: Path, scene_json: str, label: str, attrs
     return written
 
 
-class _StopRequest:
+class _SigintHandler:
+    """While entered, SIGINT goes to ``self._handler`` (only in the main thread: signal handlers can only be set
+    there; elsewhere Ctrl-C behaves as Python's default); the previous handler comes back on exit."""
+
+    _old = None
+
+    def _handler(self, signum, frame):
+        raise NotImplementedError
+
+    def __enter__(self):
+        if threading.current_thread() is threading.main_thread():
+            self._old = signal.signal(signal.SIGINT, self._handler)
+        return self
+
+    def __exit__(self, *exc) -> bool:
+        if self._old is not None:
+            signal.signal(signal.SIGINT, self._old)
+        return False
+
+
+class _StopRequest(_SigintHandler):
     """Ctrl-C (SIGINT) during a run: the step under way finishes, then the run stops and writes what it has (a
     KeyboardInterrupt raised inside a numba kernel surfaces as a SystemError and would lose the outputs: a
-    production run, 2026-12-24, lost 660 s of record so).  A second Ctrl-C interrupts at once.  Only in the main
-    thread (signal handlers can only be set there); elsewhere Ctrl-C behaves as Python's default."""
+    production run, 2026-12-24, lost 660 s of record so).  A second Ctrl-C interrupts at once."""
 
     def __init__(self):
         self.requested = False
-        self._old = None
 
     def _handler(self, signum, frame):
         if self.requested:
@@ -138,37 +156,13 @@ class _StopRequest:
         print("\ninterrupt: stopping after this step and writing the outputs (Ctrl-C again to stop at once)",
               file=sys.stderr)
 
-    def __enter__(self):
-        if threading.current_thread() is threading.main_thread():
-            self._old = signal.signal(signal.SIGINT, self._handler)
-        return self
 
-    def __exit__(self, *exc) -> bool:
-        if self._old is not None:
-            signal.signal(signal.SIGINT, self._old)
-        return False
-
-
-class _Shield:
+class _Shield(_SigintHandler):
     """Ctrl-C while the outputs and the checkpoint are written: said, not obeyed (an interrupt there would lose
-    them: probes.nc, the checkpoint, a half-written checkpoint left behind).  Only in the main thread."""
+    them: probes.nc, the checkpoint, a half-written checkpoint left behind)."""
 
-    def __init__(self):
-        self._old = None
-
-    @staticmethod
-    def _handler(signum, frame):
+    def _handler(self, signum, frame):
         print("\ninterrupt: the outputs are being written; wait for them", file=sys.stderr)
-
-    def __enter__(self):
-        if threading.current_thread() is threading.main_thread():
-            self._old = signal.signal(signal.SIGINT, self._handler)
-        return self
-
-    def __exit__(self, *exc) -> bool:
-        if self._old is not None:
-            signal.signal(signal.SIGINT, self._old)
-        return False
 
 
 def _save_checkpoint(out_dir: Path, scene_json: str, label: str, model: Any, state: dict) -> bool:
