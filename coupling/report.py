@@ -760,9 +760,11 @@ def analyse_run(out_dir: str | Path, *, toe: str | None = None, freeboard_m: flo
     if toe_s is not None:
         toe_name, tt, ee, hh, toe_x = toe_s
         h_toe = hh if h_toe is None else h_toe
-        if t_skip is None:  # the default q window needs the period: take it over the whole nest window first
-            T_all = _toe_spectrum(tt, ee, t0, t0 + t_end)
-            T_arr = period_s or (T_reg if regular else None) or tm10_s or (T_all.Tm10_s if T_all else None)
+        if t_skip is None:  # the default q window needs the period: if none is given, over the whole nest window
+            T_arr = period_s or (T_reg if regular else None) or tm10_s
+            if not T_arr:
+                sp_all = _toe_spectrum(tt, ee, t0, t0 + t_end)
+                T_arr = sp_all.Tm10_s if sp_all is not None else None
             t_skip = _default_skip(scene, probes, counters, t_end, T_arr, _section_depth(far_sections, nest),
                                    h_toe)
         # the toe series over the q window [t_skip, t_end] (far-field time + t0): the waves whose overtopping
