@@ -290,6 +290,9 @@ def validate_scene(data: dict, label: str, root: type[BaseModel] | None = None) 
     """``(scene, resolved_json)`` of a scene mapping whose ``_file`` paths are already absolute (the tail of
     :func:`load_scene`); raises :class:`SceneError` ``"{label}: <one line>"``."""
     root = root or Scene
+    slip = _boolean_for_number(data, [root], [])  # first: the checks below would read the true as 1.0
+    if slip is not None:
+        raise SceneError(f"{label}: {slip}")
     try:
         scene = root.model_validate(data)
     except ValidationError as exc:
@@ -398,6 +401,31 @@ def _walk(root: type[BaseModel], loc: tuple) -> tuple[list[Any], list[type[BaseM
         cands = nxt
     models = [m for t in cands for m in _expand(t) if _is_model(m)]
     return parts, models, tracked
+
+
+_NUMBERS = (int, float)
+
+
+def _boolean_for_number(data: Any, cands: list[Any], parts: list[Any]) -> str | None:
+    """``"<key>: must be a number, not true"`` for the first YAML boolean given to a key whose every possible type
+    is a number (pydantic's lax mode reads ``duration_s: true`` as 1.0), else None.  Walks the scene mapping with
+    the schema's types; a key the types lose track of (``Any``, a union with a non-number member) is let be."""
+    flat = [m for t in cands for m in _expand(t)]
+    if isinstance(data, dict):
+        items = data.items()
+    elif isinstance(data, (list, tuple)):
+        items = enumerate(data)
+    else:
+        if isinstance(data, bool) and flat and all(m in _NUMBERS for m in flat):
+            return f"{_join(parts)}: must be a number, not {str(data).lower()}"
+        return None
+    for key, value in items:
+        nxt = [c for m in flat for c in _children(m, key)]
+        if nxt:
+            found = _boolean_for_number(value, nxt, parts + [key])
+            if found is not None:
+                return found
+    return None
 
 
 def _join(parts: list[Any]) -> str:

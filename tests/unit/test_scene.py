@@ -261,6 +261,22 @@ def test_yaml_1_1_booleans_are_no_numbers(tmp_path, old, new, expected):
     assert _error(p, None) == f"{p}: {expected}"
 
 
+@pytest.mark.parametrize("old, new, expected", [
+    ("duration_s: 2.0", "duration_s: true", "near_field.duration_s: must be a number, not true"),
+    ("box_m: [0.0, 0.3, 0.0, 0.5]", "box_m: [0.0, 0.3, false, 0.5]",
+     "near_field.fluid_regions[0].box_m[2]: must be a number, not false"),
+    ("x_m: 0.15, still", "x_m: true, still", "near_field.probes[1].x_m: must be a number, not true"),
+    ("probe_interval_s: 0.005", "probe_interval_s: 0.005\noutput: {snapshot_interval_s: true}",
+     "output.snapshot_interval_s: must be a number, not true"),
+])
+def test_booleans_are_no_numbers(tmp_path, old, new, expected):
+    """pydantic's lax mode reads a YAML true as 1.0 (``duration_s: true`` ran a 1 s simulation); a key whose
+    every type is a number refuses a boolean by name."""
+    assert old in TANK
+    p = _write(tmp_path, TANK.replace(old, new, 1))
+    assert _error(p, None) == f"{p}: {expected}"
+
+
 def test_real_booleans_and_ints_for_floats_still_load(tmp_path):
     p = _write(tmp_path, TANK.replace("duration_s: 2.0", "duration_s: 2\n  viscosity: no", 1)
                + "output: {vtk: off, netcdf_snapshots: yes}\n")
