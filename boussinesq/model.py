@@ -36,6 +36,12 @@ from .kernels import fnl, fv, terms, tridiag, wetdry
 from .options import Breaking, FarField, KennedyBreaking, RegularWaves, SolitaryWave, TimeSeriesWaves
 
 NG = fv.NG
+#: The wet-dry positivity fix clips a depth that went below the bed; under the CFL limit that is round-off
+#: (~1e-16 m; 7e-15 m^2 over the whole Synolakis run-up).  A clip deeper than this fraction of
+#: ``wet_dry.min_depth_m`` is water made up (dispersive terms reaching near-dry cells: the run-up of
+#: tests/validation/test_bous_wet_dry.py with dispersion_min_depth_m = min_depth_m = 1e-3, spread_cells 0 clipped
+#: 3e-4 m^2 in and ran up to 1.4 x the law) and stops the run.
+CLIP_TOLERANCE = 1e-3
 __version__ = "0.1.0"
 
 
@@ -465,9 +471,11 @@ class BoussinesqModel:
             self.recover.refactor(self.brk)
             self.recover(self.eta, self.P, self.u)
 
-    def _stage_fix(self, e, p):
+    def _stage_fix(self, e, p) -> float:
+        """The wet-dry positivity fix of one Runge-Kutta stage; returns its deepest clip [m] (0 without wet-dry)."""
         if self.wd is not None:
-            wetdry.positivity(e, p, self.grid.h, self.wd.min_depth_m)
+            return wetdry.positivity(e, p, self.grid.h, self.wd.min_depth_m)
+        return 0.0
 
     def step(self) -> float:
         if self.masked:
@@ -482,20 +490,26 @@ class BoussinesqModel:
         self._rhs(e0, p0, t, re, rp, u_known=True)
         fv.rk_combine(0.0, e0, 1.0, e0, re, dt, e1)
         fv.rk_combine(0.0, p0, 1.0, p0, rp, dt, p1)
-        self._stage_fix(e1, p1)
+        clip = self._stage_fix(e1, p1)
         self._rhs(e1, p1, t + dt, re, rp)
         fv.rk_combine(0.75, e0, 0.25, e1, re, dt, e2)
         fv.rk_combine(0.75, p0, 0.25, p1, rp, dt, p2)
-        self._stage_fix(e2, p2)
+        clip = max(clip, self._stage_fix(e2, p2))
         self._rhs(e2, p2, t + 0.5 * dt, re, rp)
         fv.rk_combine(1.0 / 3.0, e0, 2.0 / 3.0, e2, re, dt, e1)
         fv.rk_combine(1.0 / 3.0, p0, 2.0 / 3.0, p2, rp, dt, p1)
-        self._stage_fix(e1, p1)
+        clip = max(clip, self._stage_fix(e1, p1))
         bad = fv.first_nonfinite(e1)
         if bad < 0:
             bad = fv.first_nonfinite(p1)
         if bad < 0 and self.wd is None and np.any(self.grid.h[NG:-NG] + e1[NG:-NG] <= 0):
             bad = NG + int(np.argmax(self.grid.h[NG:-NG] + e1[NG:-NG] <= 0))
+        if bad < 0 and self.wd is not None and clip > CLIP_TOLERANCE * self.wd.min_depth_m:
+            self.recover(e0, p0, self.u)
+            raise Diverged(f"far field diverged at t = {t + dt:.6g} s (step {self.step_count + 1}, dt = {dt:.3g} s): "
+                           f"a cell's water depth went {clip:.3g} m below the bed, beyond round-off (the "
+                           f"bound is {CLIP_TOLERANCE:g} wet_dry.min_depth_m); the clip would make up water (raise wet_dry.dispersion_min_depth_m or spread_cells, or lower "
+                           "the cfl)")
         if bad >= 0:
             self.recover(e0, p0, self.u)  # last good state stays
             raise Diverged(f"far field diverged at t = {t + dt:.6g} s, x = {self.grid.x_all[bad]:.6g} m "

@@ -203,6 +203,13 @@ class WetDry(_Strict):
         0.01, gt=0, description="dispersive terms off where the local water depth H is below this [m]")
     spread_cells: int = Field(2, ge=0, le=50, description="the no-dispersion zone is widened by this many cells")
 
+    @model_validator(mode="after")
+    def _dispersion_above_dry(self):
+        if self.dispersion_min_depth_m <= self.min_depth_m:
+            raise ValueError(f"dispersion_min_depth_m ({self.dispersion_min_depth_m:g}) must exceed min_depth_m "
+                             f"({self.min_depth_m:g}): dispersive terms in near-dry cells make up water")
+        return self
+
 
 BreakingModel = Annotated[Union[Breaking, KennedyBreaking], Field(discriminator="type")]
 

@@ -378,7 +378,7 @@ def positivity(eta, P, h, eps):
     eta, P = eta.copy(), P.copy()
     i = slice(NG, -NG)
     H = h[i] + eta[i]
-    added = float(np.sum(np.where(H < 0, -H, 0.0)))
+    deepest = float(np.max(np.maximum(-H, 0.0)))
     eta[i] = np.where(H < 0, -h[i], eta[i])
     P[i] = np.where(np.maximum(H, 0) < eps, 0.0, P[i])
-    return eta, P, added
+    return eta, P, deepest

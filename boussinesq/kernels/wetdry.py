@@ -177,16 +177,17 @@ def shore_mask(eta, h, h_disp, spread, mask, fmask):
 
 @njit(cache=True)
 def positivity(eta, P, h, eps):
-    """H = max(H, 0) (round-off only under the CFL limit) and P = 0 where H < eps. Returns the volume added
-    by the clipping [m^2 / dx]."""
+    """H = max(H, 0) (round-off only under the CFL limit) and P = 0 where H < eps. Returns the deepest
+    clip, max(-H, 0) [m]: the model stops (``Diverged``) when it exceeds the dry depth eps, because then
+    the clipping is no round-off but water made up."""
     n = eta.shape[0]
-    added = 0.0
+    deepest = 0.0
     for i in range(NG, n - NG):
         H = h[i] + eta[i]
         if H < 0.0:
-            added -= H
+            deepest = max(deepest, -H)
             eta[i] = -h[i]
             H = 0.0
         if H < eps:
             P[i] = 0.0
-    return added
+    return deepest

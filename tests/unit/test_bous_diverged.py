@@ -30,3 +30,30 @@ def test_solitary_needs_dispersion():
                    equations="nswe", wavemaker={"type": "solitary", "x_m": 3.0, "height_m": 0.05})
     with pytest.raises(ValueError, match="needs dispersive equations"):
         BoussinesqModel.from_options(opt)
+
+
+def test_a_wet_dry_clip_beyond_round_off_stops_the_run():
+    """The positivity fix clips a depth below the bed to zero: round-off under the CFL limit, but water made up
+    when a cell goes deeper (dispersive terms in near-dry cells). The run stops and keeps its last good state
+    instead of finishing with the water made up (the Synolakis run-up with dispersion_min_depth_m = min_depth_m
+    had run up to 1.4 x the law; one with a 10 x gap and no spread to 12 x)."""
+    opt = FarField(duration_s=5.0, x_min_m=0, x_max_m=10, dx_m=0.05, bathymetry=[[0, 0.5], [10, -0.2]],
+                   wet_dry={"min_depth_m": 1e-4})
+    m = BoussinesqModel.from_options(opt)
+    h = m.grid.h[NG:-NG]
+    eta = np.where(h > 0, 0.0, -h)
+    for _ in range(5):  # still water with a dry beach: no clip, no stop
+        m.step()
+    i = int(np.argmin(np.abs(h - 0.1)))
+    m.set_state(eta, np.zeros_like(eta))
+    m.eta[NG + i] = -h[i] - 0.01  # one cell 1 cm below the bed (set_state would clip it)
+    before = m.eta.copy()
+    with pytest.raises(Diverged, match=r"went 0\.0\d+ m below the bed, beyond round-off"):
+        m.step()
+    np.testing.assert_array_equal(m.eta, before)
+
+
+def test_dispersion_must_stop_above_the_dry_depth():
+    with pytest.raises(ValueError, match="dispersion_min_depth_m .* must exceed min_depth_m"):
+        FarField(duration_s=1.0, x_min_m=0, x_max_m=10, dx_m=0.05, bathymetry=[[0, 0.5], [10, -0.2]],
+                 wet_dry={"min_depth_m": 1e-3, "dispersion_min_depth_m": 1e-3})

@@ -320,7 +320,7 @@ def test_wetdry_kernels_match_reference():
     np.testing.assert_array_equal(mk, m_r)
     np.testing.assert_array_equal(fm, fm_r)
     e3 = eta - 1e-3 * rng.random(n)  # some cells slightly negative: clipped
-    er3, pr3, ad3 = ref.positivity(e3, P, h, 1e-3)
+    er3, pr3, ad3 = ref.positivity(e3, P, h, 1e-3)  # ad: the deepest clip [m]
     e4, p4 = e3.copy(), P.copy()
     ad4 = wetdry.positivity(e4, p4, h, 1e-3)
     np.testing.assert_array_equal(e4, er3)
