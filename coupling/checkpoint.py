@@ -19,6 +19,9 @@ When (``coupling.runner.run_model``):
 A checkpoint is refused on resume (one line, exit 2, nothing touched) if the scene differs from the one that
 wrote it (compared as resolved JSON), or if the solver code differs (a hash of the ``.py`` files of
 ``mps/``, ``boussinesq/`` and ``coupling/``): a pickle of other code's objects would not resume the same run.
+The hash is that of the code this process runs: taken once, when this module is first imported (the runner imports
+it as a run starts), and stored in every checkpoint the process writes, so code edited while a run goes on does not
+lend its hash to the old code's state (:func:`run_hash`).
 It is a pickle: load only checkpoints you wrote.  Files are written to a temporary name and renamed, so a crash
 while writing leaves the previous checkpoint whole.
 """
@@ -34,7 +37,7 @@ from typing import Any
 
 from coupling.errors import SceneError
 
-__all__ = ["CHECKPOINT_NAME", "FORMAT", "source_hash", "save", "load", "remove", "first_difference"]
+__all__ = ["CHECKPOINT_NAME", "FORMAT", "source_hash", "run_hash", "save", "load", "remove", "first_difference"]
 
 CHECKPOINT_NAME = "checkpoint.pkl"
 FORMAT = 1
@@ -54,11 +57,23 @@ def source_hash() -> str:
     return h.hexdigest()
 
 
+_RUN_HASH: str | None = None
+
+
+def run_hash() -> str:
+    """:func:`source_hash` of the code this process runs: computed once (at this module's import, below) and
+    kept, so every checkpoint of a run carries the hash of the code that started it, not of files edited since."""
+    global _RUN_HASH
+    if _RUN_HASH is None:
+        _RUN_HASH = source_hash()
+    return _RUN_HASH
+
+
 def save(out_dir: str | Path, scene_json: str, label: str, model: Any, runner: dict) -> Path:
     """Pickle ``model`` and the runner's bookkeeping ``runner`` into ``out_dir/checkpoint.pkl`` (atomically)."""
     path = Path(out_dir) / CHECKPOINT_NAME
     tmp = path.with_name(path.name + ".tmp")
-    state = {"format": FORMAT, "source_hash": source_hash(), "scene_json": scene_json, "label": label,
+    state = {"format": FORMAT, "source_hash": run_hash(), "scene_json": scene_json, "label": label,
              "t": float(model.t), "step": int(model.step_count), "model": model, "runner": dict(runner)}
     with open(tmp, "wb") as f:
         pickle.dump(state, f, protocol=pickle.HIGHEST_PROTOCOL)
@@ -106,7 +121,7 @@ def load(out_dir: str | Path, scene_json: str) -> dict:
         key = first_difference(json.loads(state["scene_json"]), json.loads(scene_json))
         raise SceneError(f"{path}: written for another scene (first difference at '{key}'); resume with the "
                          f"scene that wrote it or start again with --force")
-    here = source_hash()
+    here = run_hash()
     if state["source_hash"] != here:
         raise SceneError(f"{path}: written by other solver code (source hash {state['source_hash'][:12]}, "
                          f"this install {here[:12]}); resume with the code that wrote it or start again with --force")
@@ -119,3 +134,6 @@ def remove(out_dir: str | Path) -> None:
         p = Path(out_dir) / name
         if p.exists():
             p.unlink()
+
+
+run_hash()  # the code as this process imported it (a run imports this module as it starts)

@@ -159,10 +159,11 @@ def _check_out_dir(out: Path, force: bool) -> str | None:
 BACKUP_NAME = ".flume-nest-previous"
 MANIFEST_NAME = ".flume-nest-files"
 
-#: the entries a run writes at the top of DIR (near field, far field, nest; the checkpoint; atomic writes'
-#: temporary files start with '.'), and ``report``'s folder: a previous run's own even without a manifest
+#: the entries a run writes at the top of DIR (near field, far field, nest; the checkpoint and the temporary file
+#: it is written to, coupling.checkpoint.save; other atomic writes' temporary files start with '.'), and
+#: ``report``'s folder: a previous run's own even without a manifest
 TOOL_NAMES = frozenset({RESOLVED_NAME, MANIFEST_NAME, "probes.nc", "farfield.nc", "sections.nc", "stroke.nc",
-                        "far_field", "snapshots", "vtk", "report", "checkpoint.pkl"})
+                        "far_field", "snapshots", "vtk", "report", "checkpoint.pkl", "checkpoint.pkl.tmp"})
 
 
 def _own(name: str, manifest: set[str]) -> bool:

@@ -46,7 +46,7 @@ import yaml
 
 from coupling.errors import SceneError
 from coupling.output import write_text
-from coupling.scene import load_scene, resolved_yaml, validate_scene
+from coupling.scene import _StrictLoader, load_scene, resolve_file_keys, resolved_yaml, validate_scene
 
 __all__ = ["parse_vary", "set_dotted", "members", "run_sweep", "register_cli"]
 
@@ -54,13 +54,14 @@ STATUS = {0: "ok", 2: "bad input", 3: "diverged", 130: "interrupted"}
 
 
 def parse_vary(text: str) -> tuple[str, list[Any]]:
-    """``KEY=V1,V2`` -> (KEY, [V1, V2]) with YAML values."""
+    """``KEY=V1,V2`` -> (KEY, [V1, V2]) with YAML values, read as a scene file is (coupling.scene's loader:
+    YAML 1.2 booleans, so ``no``, ``on`` stay strings)."""
     key, sep, vals = text.partition("=")
     key = key.strip()
     if not sep or not key or not vals.strip():
         raise SceneError(f"--vary {text}: expected KEY=V1,V2,... (a dotted scene key and one or more values)")
     try:
-        values = yaml.safe_load("[" + vals + "]")
+        values = yaml.load("[" + vals + "]", Loader=_StrictLoader)  # noqa: S506 - SafeLoader subclass
     except yaml.YAMLError as exc:
         raise SceneError(f"--vary {text}: the values are not a YAML flow list ({' '.join(str(exc).split())})") \
             from None
@@ -92,7 +93,11 @@ def set_dotted(tree: dict, key: str, value: Any, where: str) -> None:
 
 
 def _label(value: Any) -> str:
-    return json.dumps(value) if not isinstance(value, str) else value
+    """A --vary value as the label of its member (``where`` in messages, sweep.csv); a value JSON has no type for
+    (YAML reads ``2026-12-25`` as a date) as its text: the schema, not this label, judges it."""
+    if isinstance(value, str) or not isinstance(value, (dict, list, int, float, type(None))):
+        return str(value)
+    return json.dumps(value, default=str)
 
 
 def members(scene_path: str, vary: list[str]) -> tuple[list[str], list[dict[str, Any]], list[str]]:
@@ -101,6 +106,7 @@ def members(scene_path: str, vary: list[str]) -> tuple[list[str], list[dict[str,
     from coupling.cli import pre_run_checks
 
     _, resolved = load_scene(scene_path)
+    base = Path(scene_path).resolve().parent
     pairs = [parse_vary(v) for v in vary]
     keys = [k for k, _ in pairs]
     if len(set(keys)) != len(keys):
@@ -115,7 +121,11 @@ def members(scene_path: str, vary: list[str]) -> tuple[list[str], list[dict[str,
             if tree.get(part) is None:  # a key cannot conjure a solver (or any top-level part) the scene lacks
                 raise SceneError(f"{where}: the scene has no '{part}' part")
             set_dotted(tree, k, v, where)
-        member, member_json = validate_scene(tree, where)  # paths are absolute already in the resolved scene
+        try:  # a *_file value given here is relative to the scene's folder, as in the scene file
+            tree = resolve_file_keys(tree, base)
+        except ValueError as exc:
+            raise SceneError(f"{where}: {exc}") from None
+        member, member_json = validate_scene(tree, where)
         pre_run_checks(member, where, build_far=True)  # and what run refuses beyond the schema
         combos.append(combo)
         texts.append(resolved_yaml(member_json, source=Path(scene_path).resolve()))
@@ -232,7 +242,10 @@ def run_sweep(scene_path: str, out: str | Path, vary: list[str], workers: int | 
     try:
         if n == 0:
             for k in todo:
-                done(k, run_member(files[k], dirs[k], hows[k]))
+                result = run_member(files[k], dirs[k], hows[k])
+                done(k, result)
+                if result[0] == 130:  # Ctrl-C: the member stopped (with its checkpoint), and so does the sweep
+                    return 130
         else:
             _run_dask([(k, files[k], dirs[k], hows[k]) for k in todo], n, max(1, cores // n), processes, done)
     except KeyboardInterrupt:
@@ -255,19 +268,27 @@ def _env_default(name: str, value: str):
 def _run_dask(jobs, n, threads, processes, done) -> None:
     import logging
 
-    from distributed import Client, LocalCluster, as_completed
+    import dask
+    from distributed import Client, KilledWorker, LocalCluster, as_completed
 
-    # numba reads NUMBA_NUM_THREADS when it is first imported in a worker
+    # numba reads NUMBA_NUM_THREADS when it is first imported in a worker.  A member whose worker dies is not run
+    # again (retries=0, and allowed-failures 0: the scheduler, in this process, reads it as it starts): a second
+    # attempt would meet the first one's partial directory, which run refuses (without --force), and be recorded
+    # as bad input; the death arrives as KilledWorker and is recorded as failed (sweep --resume runs it again)
     with _env_default("NUMBA_NUM_THREADS", str(threads)), \
+            dask.config.set({"distributed.scheduler.allowed-failures": 0}), \
             LocalCluster(n_workers=n, threads_per_worker=1, processes=processes, dashboard_address=None,
                          silence_logs=logging.ERROR) as cluster, Client(cluster) as client:
-        futures = {client.submit(run_member, f, d, how, pure=False): k for k, f, d, how in jobs}
+        futures = {client.submit(run_member, f, d, how, pure=False, retries=0): k for k, f, d, how in jobs}
         try:
             for fut in as_completed(futures):
                 k = futures[fut]
                 try:
                     result = fut.result()
-                except Exception as exc:  # noqa: BLE001 - a worker that died
+                except KilledWorker:
+                    result = (-1, float("nan"), "KilledWorker: the worker process running this member died "
+                                                "(killed, or out of memory); sweep --resume runs it again")
+                except Exception as exc:  # noqa: BLE001 - any other failure of the task
                     result = (-1, float("nan"), f"{type(exc).__name__}: {' '.join(str(exc).split())}")
                 done(k, result)
         except KeyboardInterrupt:

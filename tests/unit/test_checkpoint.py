@@ -163,6 +163,23 @@ def test_other_code_is_refused(tmp_path, monkeypatch):
     with monkeypatch.context() as mp:
         _interrupt_at(mp, MPSModel, 5)
         assert main(["run", str(scene), "--out", str(out), "--quiet"]) == 130
-    monkeypatch.setattr(checkpoint, "source_hash", lambda: "0" * 64)
+    monkeypatch.setattr(checkpoint, "run_hash", lambda: "0" * 64)  # this process runs other code
     with pytest.raises(Exception, match="written by other solver code"):
         checkpoint.load(out, _scene_json(out))
+
+
+def test_every_checkpoint_of_a_run_has_the_hash_of_the_code_it_started_with(tmp_path, monkeypatch):
+    """The code hash is taken once per process, not at each save: files edited while a run goes on (the source
+    hash changing between two saves) do not lend their hash to the old code's state."""
+    import pickle
+    import types
+
+    model = types.SimpleNamespace(t=0.0, step_count=0)
+    checkpoint.save(tmp_path, "{}", "near field", model, {})
+    first = pickle.loads((tmp_path / checkpoint.CHECKPOINT_NAME).read_bytes())["source_hash"]
+    assert first == checkpoint.source_hash()
+    monkeypatch.setattr(checkpoint, "source_hash", lambda: "f" * 64)  # the code on disk is edited
+    model.t, model.step_count = 0.5, 50
+    checkpoint.save(tmp_path, "{}", "near field", model, {})
+    state = pickle.loads((tmp_path / checkpoint.CHECKPOINT_NAME).read_bytes())
+    assert state["step"] == 50 and state["source_hash"] == first

@@ -436,3 +436,17 @@ def test_an_out_that_fails_half_way_leaves_no_parent_behind(tmp_path, scene_file
     assert _one_line(capsys) == f"{out}: cannot use it as the output directory: Permission denied"
     assert not (tmp_path / "deep").exists()
 
+
+def test_force_replaces_a_checkpoint_tmp_left_by_a_killed_save(tmp_path, scene_file, fake_solvers, capsys):
+    """``checkpoint.pkl.tmp`` (coupling.checkpoint.save's temporary file, left by a run killed while saving) is the
+    previous run's own: --force replaces it instead of calling it the user's file and keeping it."""
+    out = tmp_path / "out"
+    assert main(["run", str(scene_file), "--out", str(out), "--quiet"]) == 0
+    (out / "notes.txt").write_text("my notes")
+    (out / "checkpoint.pkl.tmp").write_bytes(b"half a pickle")
+    capsys.readouterr()
+    assert main(["run", str(scene_file), "--out", str(out), "--force"]) == 0
+    printed = capsys.readouterr().out
+    assert f"note: {out}: kept notes.txt (not results of the previous run)" in printed
+    assert not (out / "checkpoint.pkl.tmp").exists()
+    assert (out / "notes.txt").read_text() == "my notes"

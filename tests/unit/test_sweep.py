@@ -197,3 +197,90 @@ def test_a_member_the_solver_refuses_is_bad_input_before_anything_is_written(sce
     assert err.strip() == "--vary near_field.dt_s=0.01: near_field: the fluid column does not fit in the tank"
     assert not out.exists()
 
+
+
+def test_a_file_key_given_by_vary_is_relative_to_the_scene_folder(scene_file, tmp_path, fake_solvers, monkeypatch):
+    """``--vary near_field.bathymetry_file=bed.csv`` names the file beside the scene, as the key in the scene file
+    would, whatever the working directory; the member scene holds its absolute path."""
+    (tmp_path / "bed.csv").write_text("0,0\n1,0\n")
+    elsewhere = tmp_path / "elsewhere"
+    elsewhere.mkdir()
+    monkeypatch.chdir(elsewhere)
+    out = tmp_path / "out"
+    assert run_sweep(str(scene_file), out, ["near_field.bathymetry_file=bed.csv"], workers=0, quiet=True) == 0
+    member = yaml.safe_load((out / "scenes" / "m000.yaml").read_text())
+    assert member["near_field"]["bathymetry_file"] == str(tmp_path / "bed.csv")
+
+
+def test_ctrl_c_in_an_in_process_sweep_stops_it_with_130(scene_file, tmp_path, fake_solvers, monkeypatch):
+    """--workers 0: a Ctrl-C (a real SIGINT) in the first member stops that member (exit 130, recorded) and the
+    sweep: the other members are not started."""
+    import os
+    import signal
+
+    real = fake_solvers.step
+
+    def step(self):
+        if self.step_count == 2:
+            os.kill(os.getpid(), signal.SIGINT)
+        return real(self)
+
+    monkeypatch.setattr(fake_solvers, "step", step)
+    out = tmp_path / "out"
+    assert run_sweep(str(scene_file), out, ["near_field.dt_s=0.01,0.005,0.0025"], workers=0, quiet=True) == 130
+    rows = _table(out)
+    assert [(r["status"], r["exit_code"]) for r in rows] == [("interrupted", "130"), ("pending", ""), ("pending", "")]
+    assert (out / "m000" / "scene.resolved.yaml").is_file()
+    assert not (out / "m001").exists() and not (out / "m002").exists()
+
+
+def test_a_member_whose_worker_dies_is_failed_not_retried(scene_file, tmp_path, fake_solvers, monkeypatch):
+    """A dask worker process that dies while running a member (kill -9, the OOM killer): the member is recorded
+    ``failed`` (KilledWorker), not run again by dask into its own partial directory (which ``run`` refuses: it
+    would be recorded as ``bad input``).  Worker processes; the stand-in member dies at its first attempt and
+    answers as run does to a non-empty DIR at any later one."""
+    import coupling.sweep
+
+    def member(scene_file, out_dir, how=""):
+        import os
+        from pathlib import Path
+
+        d = Path(out_dir)
+        if d.exists():
+            return 2, 0.0, f"{d}: output directory is not empty (use --force to replace its previous results)"
+        d.mkdir(parents=True)
+        os._exit(1)
+
+    monkeypatch.setattr(coupling.sweep, "run_member", member)
+    out = tmp_path / "out"
+    assert run_sweep(str(scene_file), out, ["near_field.dt_s=0.01"], workers=1, quiet=True) == 3
+    (row,) = _table(out)
+    assert row["status"] == "failed" and row["exit_code"] == "-1", row
+    assert row["message"].startswith("KilledWorker: the worker process running this member died")
+
+
+def test_a_vary_value_read_as_a_date_is_one_line(scene_file, tmp_path, fake_solvers, capsys):
+    out = tmp_path / "out"
+    assert main(["sweep", str(scene_file), "--out", str(out), "--vary", "description=2026-12-25",
+                 "--workers", "0"]) == 2
+    o, err = capsys.readouterr()
+    assert o == "" and err.strip().splitlines() == [err.strip()] and "Traceback" not in err
+    assert err.startswith("--vary description=2026-12-25: description: ")
+    assert not out.exists()
+
+
+def test_vary_values_are_read_as_scene_files_are_yaml_1_2_booleans(scene_file, tmp_path, fake_solvers, capsys):
+    """yes/no/on/off are strings in a scene file (YAML 1.2) and so in --vary; true is a boolean, which a number key
+    refuses in one line (coupling.scene._boolean_for_number)."""
+    assert parse_vary("name=no,on,yes,off,true") == ("name", ["no", "on", "yes", "off", True])
+    out = tmp_path / "out"
+    assert run_sweep(str(scene_file), out, ["name=no,off"], workers=0, quiet=True) == 0
+    assert [yaml.safe_load((out / "scenes" / f"m{k:03d}.yaml").read_text())["name"] for k in (0, 1)] == ["no", "off"]
+    for value, problem in (("yes", "near_field.dt_s: must be a valid number, unable to parse string as a number (got 'yes')"),
+                           ("true", "near_field.dt_s: must be a number, not true")):
+        capsys.readouterr()
+        assert main(["sweep", str(scene_file), "--out", str(tmp_path / value), "--vary", f"near_field.dt_s={value}",
+                     "--workers", "0"]) == 2
+        err = capsys.readouterr().err
+        assert err.strip().splitlines() == [err.strip()] and problem in err, err
+        assert not (tmp_path / value).exists()
