@@ -141,8 +141,116 @@ def lattice_notes(opt: NearField) -> list[str]:
     return notes
 
 
+def _lattice_box(region, d0: float, tol: float) -> tuple[int, int, int, int]:
+    """(i0, i1, k0, k1): the lattice indices of the points ((i + 1/2) d0, (k + 1/2) d0) inside a box region, its
+    boundary included (as ``_inside`` counts it); empty ranges (i1 < i0) when it holds none."""
+    x0, x1, z0, z1 = region.bounds()
+    return (int(np.ceil((x0 - tol) / d0 - 0.5)), int(np.floor((x1 + tol) / d0 - 0.5)),
+            int(np.ceil((z0 - tol) / d0 - 0.5)), int(np.floor((z1 + tol) / d0 - 0.5)))
+
+
+def inflow_layout_problem(opt: NearField) -> str | None:
+    """The first problem of the inflow ducts' layout on the particle lattice, as ``"inflows[k]...: <problem>"``
+    (None if there is none); options.NearField refuses it, and ``build_particles`` again for options that skipped
+    validation.  Each duct (options.Inflow) must
+
+    * hold its own lattice points: none shared with another duct or the wavemaker (``build_particles`` gives a
+      lattice point one block; a shared one would silently leave the other's opening short),
+    * face open water: no point of the first lattice row in front of its opening (across the opening's span)
+      solid (a wall, the wavemaker or another duct) or outside the domain (the block would push its columns into
+      the wall and the fluid they turn into out of the water),
+    * be closed on both sides: every point of the lattice rows just outside the box across the opening, along the
+      box's whole length, inside a wall or another duct, or outside the domain (no water there to touch the
+      block's sides)."""
+    if not opt.inflows:
+        return None
+    d0 = opt.particle_spacing_m
+    tol = 1e-9 * d0
+    dom = opt.domain
+    walls = list(opt.walls)
+    paddle = [opt.wavemaker.region] if opt.wavemaker is not None else []
+    boxes = [_lattice_box(f.region, d0, tol) for f in opt.inflows]
+
+    def points(ii, kk):
+        gi, gk = np.meshgrid(np.asarray(ii, float), np.asarray(kk, float), indexing="ij")
+        return np.column_stack([(gi.ravel() + 0.5) * d0, (gk.ravel() + 0.5) * d0])
+
+    def in_box(p, b):
+        i, k = np.floor(p[:, 0] / d0 + 1e-6).astype(np.int64), np.floor(p[:, 1] / d0 + 1e-6).astype(np.int64)
+        return (i >= b[0]) & (i <= b[1]) & (k >= b[2]) & (k <= b[3])
+
+    def outside(p):
+        return ((p[:, 0] < dom.x_min_m - tol) | (p[:, 0] > dom.x_max_m + tol) | (p[:, 1] < dom.z_min_m - tol)
+                | (p[:, 1] > dom.z_max_m + tol))
+
+    def where(p, mask):  # the span of the points picked, for the message
+        q = p[mask]
+
+        def span(name, v):
+            lo, hi = v.min(), v.max()
+            return f"{name} = {lo:.6g} m" if lo == hi else f"{name} = {lo:.6g} … {hi:.6g} m"
+
+        return f"{span('x', q[:, 0])}, {span('z', q[:, 1])}"
+
+    for k, (f, b) in enumerate(zip(opt.inflows, boxes)):
+        i0, i1, k0, k1 = b
+        if i1 < i0 or k1 < k0:
+            continue  # holds no lattice point: mps.inflow refuses it by name
+        duct = points(range(i0, i1 + 1), range(k0, k1 + 1))
+        for j in range(k):
+            shared = in_box(duct, boxes[j])
+            if shared.any():
+                return (f"inflows[{k}].region shares lattice points with inflows[{j}].region ('{opt.inflows[j].name}') "
+                        f"at {where(duct, shared)}: give each duct its own box")
+        if paddle:
+            hit = _inside(duct, paddle, tol)
+            if hit.any():
+                return (f"inflows[{k}].region shares lattice points with the wavemaker's region at "
+                        f"{where(duct, hit)}: give the duct a box of its own")
+        others = [bo for j, bo in enumerate(boxes) if j != k]
+
+        def in_other_duct(p):
+            m = np.zeros(len(p), bool)
+            for bo in others:
+                m |= in_box(p, bo)
+            return m
+
+        # the first lattice row in front of the opening, and the two rows along the duct's sides
+        if f.axis == "x":
+            a_front = i1 + 1 if f.sign > 0 else i0 - 1
+            front = points([a_front], range(k0, k1 + 1))
+            sides = [("z_min", points(range(i0, i1 + 1), [k0 - 1])), ("z_max", points(range(i0, i1 + 1), [k1 + 1]))]
+        else:
+            a_front = k1 + 1 if f.sign > 0 else k0 - 1
+            front = points(range(i0, i1 + 1), [a_front])
+            sides = [("x_min", points([i0 - 1], range(k0, k1 + 1))), ("x_max", points([i1 + 1], range(k0, k1 + 1)))]
+        blockers = [(f"walls[{j}]", _inside(front, [r], tol)) for j, r in enumerate(walls)]
+        blockers += [("the wavemaker's region", _inside(front, paddle, tol))] if paddle else []
+        blockers += [(f"inflows[{j}].region", in_box(front, bo)) for j, bo in enumerate(boxes) if j != k]
+        for what, solid in blockers:
+            if solid.any():
+                return (f"inflows[{k}]: the first lattice row in front of the opening is inside {what} at "
+                        f"{where(front, solid)}: the opening (direction '{f.direction}') must face the water")
+        out = outside(front)
+        if out.any():
+            return (f"inflows[{k}]: the first lattice row in front of the opening is outside the domain at "
+                    f"{where(front, out)}: the opening must face into the domain (direction '{f.direction}')")
+        for side, row in sides:
+            closed = outside(row) | in_other_duct(row)
+            if walls:
+                closed |= _inside(row, walls, tol)
+            if not closed.all():
+                return (f"inflows[{k}]: the duct is open on its {side} side at {where(row, ~closed)} (the lattice "
+                        f"row just outside the region, along its length, is neither wall nor outside the domain): "
+                        f"close the duct with walls so that no fluid reaches the block's side")
+    return None
+
+
 def build_particles(opt: NearField) -> Particles:
     d0 = opt.particle_spacing_m
+    problem = inflow_layout_problem(opt)  # refused by options.NearField too; here for options never validated
+    if problem is not None:
+        raise ValueError(f"near_field.{problem}")
     nl = wall_layers(opt.numerics.re_density, opt.numerics.re_laplacian)
     regions = list(opt.fluid_regions) + list(opt.walls)
     solids = list(opt.walls)

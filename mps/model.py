@@ -720,7 +720,7 @@ class MPSModel:
     def _sample(self):
         self._probe_t.append(self.t)
         self._probe_v.append([pr.sample(self) for pr in self.probes])
-        if self.inflows:
+        if self.inflows or self.outflows:
             self._ledger.append([w.created for w in self.inflows] + list(self.removed.values()))
         self._next_probe = (np.floor(self.t / self.probe_interval + 1e-9) + 1) * self.probe_interval
 
@@ -739,7 +739,7 @@ class MPSModel:
             if pr.standard_name:
                 attrs["standard_name"] = pr.standard_name
             data[pr.name] = ("time", v[:, k], attrs)
-        if self.inflows:  # the ledger's terms as cumulative counts
+        if self.inflows or self.outflows:  # the ledger's terms as cumulative counts
             led = np.asarray(self._ledger, np.int64).reshape(len(t), -1)
             names = [("inflow", w.name) for w in self.inflows] + [("outflow", o) for o in self.removed]
             for k, (side, name) in enumerate(names):

@@ -378,6 +378,10 @@ class Inflow(_Strict):
         if (self.return_from is None) != (self.return_time_s is None):
             raise ValueError("'return_time_s' goes with 'return_from' (the return pump), and only with it")
         if self.return_from is not None:
+            for i, name in enumerate(self.return_from):
+                if name in self.return_from[:i]:
+                    raise ValueError(f"return_from: '{name}' is listed twice (its removed water would be returned "
+                                     f"twice)")
             if self.ramp_s > 0:
                 raise ValueError("ramp_s: a return pump (return_from) has no ramp; it starts from what is owed")
             return self
@@ -538,6 +542,9 @@ class NearField(_Strict):
         span = {"x": (d.x_min_m, d.x_max_m), "z": (d.z_min_m, d.z_max_m)}
         for k, o in enumerate(self.outflows):
             _check_variable_name(f"outflows[{k}].name", o.name)
+            if o.name in outflow_names[:k]:
+                raise ValueError(f"outflows[{k}].name '{o.name}' is used twice")
+        returned_by: dict[str, int] = {}  # outflow name -> the return pump (inflow index) that returns it
         for k, f in enumerate(self.inflows):
             _check_variable_name(f"inflows[{k}].name", f.name)
             if f.name in inflow_names:
@@ -550,6 +557,10 @@ class NearField(_Strict):
                 raise ValueError(f"inflows[{k}]: the opening {f.axis} = {xo} m (the region's "
                                  f"{f.axis}_{'max' if f.sign > 0 else 'min'}) must be inside the domain "
                                  f"({span[f.axis][0]} … {span[f.axis][1]} m)")
+            if not (xo < span[f.axis][1] if f.sign > 0 else xo > span[f.axis][0]):
+                raise ValueError(f"inflows[{k}]: the opening {f.axis} = {xo} m is the domain's "
+                                 f"{f.axis}_{'max' if f.sign > 0 else 'min'}_m and direction '{f.direction}' faces out "
+                                 f"of the domain: the water must enter it")
             a0, a1 = f.across_m()
             if a0 < span[other][0] - 1e-12 or a1 > span[other][1] + 1e-12:
                 raise ValueError(f"inflows[{k}]: the opening {other} = {a0} … {a1} m must be inside the domain "
@@ -557,6 +568,20 @@ class NearField(_Strict):
             if a1 - a0 < d0:
                 raise ValueError(f"inflows[{k}].region is {'lower' if other == 'z' else 'narrower'} than "
                                  f"particle_spacing_m")
+            for j, g in enumerate(self.inflows[:k]):
+                gx0, gx1, gz0, gz1 = g.region.bounds()
+                if x0 < gx1 - 1e-9 * d0 and gx0 < x1 - 1e-9 * d0 and z0 < gz1 - 1e-9 * d0 and gz0 < z1 - 1e-9 * d0:
+                    raise ValueError(f"inflows[{k}].region overlaps inflows[{j}].region ('{g.name}'): give each "
+                                     f"duct its own box")
+            if wm is not None:
+                from matplotlib.path import Path as _Path
+                from matplotlib.transforms import Bbox
+
+                inner = Bbox([[x0 + 1e-9 * d0, z0 + 1e-9 * d0], [x1 - 1e-9 * d0, z1 - 1e-9 * d0]])
+                v = list(wm.region.vertices())
+                if _Path(np.asarray(v + v[:1], float), closed=True).intersects_bbox(inner, filled=True):
+                    raise ValueError(f"inflows[{k}].region overlaps the wavemaker's region: give the duct a box "
+                                     f"of its own")
             from .geometry import wall_layers
 
             need = wall_layers(self.numerics.re_density, self.numerics.re_laplacian) * d0
@@ -571,6 +596,18 @@ class NearField(_Strict):
                 if name not in outflow_names:
                     raise ValueError(f"inflows[{k}].return_from: no outflow named '{name}'"
                                      + (f" (outflows: {', '.join(outflow_names)})" if outflow_names else ""))
+                if name in returned_by:
+                    j = returned_by[name]
+                    raise ValueError(f"inflows[{k}].return_from: the outflow '{name}' is already returned by "
+                                     f"inflows[{j}] ('{self.inflows[j].name}'); one pump per outflow, or its removed "
+                                     f"water is returned twice")
+                returned_by[name] = k
+        if self.inflows:
+            from .geometry import inflow_layout_problem
+
+            problem = inflow_layout_problem(self)  # each duct on its own lattice points, open in front, closed aside
+            if problem is not None:
+                raise ValueError(problem)
         for k, o in enumerate(self.outflows):
             if o.recycle_to is not None and o.recycle_to not in inflow_names:
                 raise ValueError(f"outflows[{k}].recycle_to: no inflow named '{o.recycle_to}'"

@@ -302,3 +302,88 @@ def test_block_starts_with_the_inflow_velocity():
         assert w.h_open == pytest.approx(0.05)
         np.testing.assert_allclose(m.particles.vx[idx], u0, rtol=1e-12)
         assert not m.particles.vz[idx].any()
+
+
+_FEED = "{name: a, region: {box_m: [-0.1, 0.0, 0.0, 0.05]}, direction: +x, flow_rate_m2_s: 0.01}"
+_OUT_O = "  outflows: [{name: o, region: {box_m: [0.3, 0.5, 0.0, 0.5]}}]\n"
+_PUMP = "direction: +x, return_from: [o], return_time_s: 1}"
+_PADDLE = ("  wavemaker: {region: {box_m: [0.0, 0.02, 0.1, 0.3]}, still_water_level_m: 0.1, max_back_m: 0.0, "
+           "max_forward_m: 0.0}\n")
+
+
+@pytest.mark.parametrize("extra, expected", [
+    # a return pump gives back each of its outflows once
+    (f"  inflows: [{{name: a, region: {{box_m: [-0.1, 0.0, 0.0, 0.05]}}, direction: +x, return_from: [o, o], "
+     f"return_time_s: 1}}]\n" + _OUT_O, "near_field.inflows[0].return_from: 'o' is listed twice"),
+    (f"  inflows: [{{name: a, region: {{box_m: [-0.1, 0.0, 0.0, 0.05]}}, {_PUMP}, "
+     f"{{name: b, region: {{box_m: [-0.1, 0.0, 0.2, 0.25]}}, {_PUMP}]\n" + _OUT_O,
+     "near_field.inflows[1].return_from: the outflow 'o' is already returned by inflows[0] ('a')"),
+    # outflow names are unique, like inflow names
+    (f"  inflows: [{_FEED}]\n  outflows: [{{name: o, region: {{box_m: [0.3, 0.5, 0.0, 0.5]}}}}, "
+     "{name: o, region: {box_m: [-0.2, 0.5, 0.35, 0.5]}, recycle_to: a}]\n",
+     "near_field.outflows[1].name: 'o' is used twice"),
+    # an opening on the domain's edge that faces out of it
+    ("  inflows: [{name: a, region: {box_m: [0.3, 0.4, 0.0, 0.05]}, direction: +x, flow_rate_m2_s: 0.01}]\n",
+     "near_field.inflows[0]: the opening x = 0.4 m is the domain's x_max_m and direction '+x' faces out"),
+    ("  inflows: [{name: a, region: {box_m: [0.1, 0.15, 0.0, 0.08]}, direction: -z, flow_rate_m2_s: 0.01}]\n",
+     "near_field.inflows[0]: the opening z = 0.0 m is the domain's z_min_m and direction '-z' faces out"),
+    # an opening covered by a wall
+    (f"  walls: [{{box_m: [-0.15, 0.05, -0.08, 0.4]}}]\n  inflows: [{_FEED}]\n",
+     "near_field.inflows[0]: the first lattice row in front of the opening is inside walls[0] at x = 0.005 m"),
+    # ducts that overlap (or share a lattice row), or overlap the paddle
+    (f"  inflows: [{_FEED}, {{name: b, region: {{box_m: [-0.1, 0.0, 0.03, 0.08]}}, direction: +x, "
+     "flow_rate_m2_s: 0.01}]\n", "near_field.inflows[1].region: overlaps inflows[0].region ('a')"),
+    ("  inflows: [{name: a, region: {box_m: [-0.1, 0.0, 0.0, 0.045]}, direction: +x, flow_rate_m2_s: 0.01}, "
+     "{name: b, region: {box_m: [-0.1, 0.0, 0.045, 0.09]}, direction: +x, flow_rate_m2_s: 0.01}]\n",
+     "near_field.inflows[1].region: shares lattice points with inflows[0].region ('a') at x = -0.095 … -0.005 m, "
+     "z = 0.045 m"),
+    (_PADDLE + "  inflows: [{name: a, region: {box_m: [-0.1, 0.01, 0.15, 0.2]}, direction: +x, "
+     "flow_rate_m2_s: 0.01}]\n", "near_field.inflows[0].region: overlaps the wavemaker's region"),
+    # a duct inside the domain that no wall closes (options.Inflow: closed on both sides by walls)
+    ("  inflows: [{name: a, region: {box_m: [0.05, 0.15, 0.03, 0.08]}, direction: +x, flow_rate_m2_s: 0.01}]\n",
+     "near_field.inflows[0]: the duct is open on its z_min side at x = 0.055 … 0.145 m, z = 0.025 m"),
+    ("  walls: [{box_m: [0.2, 0.25, 0.0, 0.08]}]\n  inflows: [{name: a, region: {box_m: [0.25, 0.3, 0.0, 0.08]}, "
+     "direction: +z, flow_rate_m2_s: 0.01}]\n",
+     "near_field.inflows[0]: the duct is open on its x_max side at x = 0.305 m, z = 0.005 … 0.075 m"),
+])
+def test_bad_inflow_layout_is_one_line(tmp_path, extra, expected):
+    p = _write(tmp_path, _BASE + extra)
+    with pytest.raises(SceneError) as info:
+        load_scene(p)
+    msg = str(info.value)
+    assert "\n" not in msg and expected in msg, msg
+
+
+def test_closed_ducts_pass():
+    """The reference scenes' ducts (cut through a wall, in a bed; side by side in one wall) are accepted."""
+    NearField.model_validate(_scene())
+    NearField.model_validate(_mirror(_scene()))
+    NearField.model_validate(_bed_scene())
+    sc = _scene()
+    sc["inflows"].append(dict(sc["inflows"][0], name="b", region=dict(box_m=[-0.1, 0.0, 0.05, 0.1])))
+    NearField.model_validate(sc)  # touching ducts, each on its own lattice rows: each closes the other's side
+
+
+def test_a_build_from_unvalidated_options_refuses_an_opening_into_a_wall():
+    """Options changed without validation (model_copy) are checked again when the particles are built."""
+    from mps.geometry import build_particles
+    from mps.options import Region
+
+    opt = NearField.model_validate(_scene())
+    bad = opt.model_copy(update={"walls": opt.walls + [Region(box_m=[0.0, 0.03, 0.0, 0.4])]})
+    with pytest.raises(ValueError, match=r"^near_field\.inflows\[0\]: the first lattice row in front of the "
+                                         r"opening is inside walls\[2\]"):
+        build_particles(bad)
+
+
+def test_validate_and_run_refuse_an_opening_into_a_wall_in_one_line(tmp_path, capsys):
+    from coupling.cli import main
+
+    p = _write(tmp_path, _BASE + f"  walls: [{{box_m: [-0.15, 0.05, -0.08, 0.4]}}]\n  inflows: [{_FEED}]\n")
+    assert main(["validate", str(p)]) == 2
+    err = capsys.readouterr().err.strip()
+    assert "\n" not in err and err.startswith(f"{p}: near_field.inflows[0]: the first lattice row"), err
+    out = tmp_path / "out"
+    assert main(["run", str(p), "--out", str(out), "--quiet"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert "\n" not in err and "near_field.inflows[0]" in err and not out.exists(), err

@@ -50,3 +50,13 @@ def test_overtopping_volume_counts_every_particle_past_the_line(run):
     assert vol.attrs["units"] == "m3 m-1" and vol.attrs["crest_z_m"] == -0.01
     assert vol.values[-1] == pytest.approx((beyond + m.removed["end"]) * D0**2, rel=1e-12)
     assert np.all(np.diff(vol.values) >= -D0**2 * 5)  # mostly one way
+
+
+def test_outflow_ledger_series_without_an_inflow(run):
+    """probes.nc carries outflow_particles_<name> also when the scene has outflows but no inflow."""
+    m, n0, _ = run
+    assert m.inflows == []
+    ds = m.outputs()["probes.nc"]
+    out = ds["outflow_particles_end"].values
+    assert out.shape == ds.time.shape and np.all(np.diff(out) >= 0) and 0 < out[-1] <= m.removed["end"]
+    assert np.array_equal(ds["n_fluid"].values, n0 - out)  # initial - outflow = current at every sample
