@@ -99,8 +99,8 @@ class Nest(BaseModel):
     absorption: bool = Field(
         default=False,
         description="Active absorption at the wall: the near field adds the linear long-wave "
-        "correction u_corr = (eta_measured - eta_target) sqrt(g/h) to the wall velocity, with "
-        "eta_target from stroke.nc.",
+        "correction u_corr = -(eta_measured - eta_target) sqrt(g/h) to the wall velocity (a surplus "
+        "of water at the face pulls the paddle back; mps/wavemaker.py), with eta_target from stroke.nc.",
     )
 
     @model_validator(mode="after")

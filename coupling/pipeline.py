@@ -90,11 +90,12 @@ def check_far_field_isolated(far: Any, nest: Any) -> list[str]:
 
 
 def drift_period(far: Any, nest: Any) -> float | None:
-    """The drift filter's cut-off period T_d [s] (None without the drift correction, or without a wave period in
-    the scene): ``nest.drift_period_s``, else DEFAULT_DRIFT_PERIODS x the far field's wave period (regular), peak
-    period ``tp_s`` (irregular) or its record's peak period (time_series).  The stroke is built with it, and
-    :func:`check_nest` asks the far field to run on by it after the stroke window."""
-    if not nest.drift_correction:
+    """The drift filter's cut-off period T_d [s] (None without the drift correction and the Biesel piston
+    correction, or without a wave period in the scene): ``nest.drift_period_s``, else DEFAULT_DRIFT_PERIODS x the
+    far field's wave period (regular), peak period ``tp_s`` (irregular) or its record's peak period
+    (time_series).  The stroke is built with it (its record margin on each side of the window, which the Biesel
+    filter needs too), and :func:`check_nest` asks the far field to run on by it after the stroke window."""
+    if not nest.drift_correction and nest.piston_correction != "biesel":
         return None
     if nest.drift_period_s is not None:
         return float(nest.drift_period_s)
@@ -106,16 +107,12 @@ def drift_period(far: Any, nest: Any) -> float | None:
 
 
 def near_field_depth_at_paddle(nf: Any) -> float:
-    """Still-water depth [m] of the near field just in front of the paddle: SWL minus the lowest
-    fluid-region bottom whose x-range covers the paddle face + one particle spacing."""
-    wm = nf.wavemaker
-    _, x1, _, _ = wm.region.bounds()
-    xf = x1 + nf.particle_spacing_m
-    bottoms = [r.bounds()[2] for r in nf.fluid_regions if r.bounds()[0] <= xf <= r.bounds()[1]]
-    if not bottoms:
-        raise ValueError("near_field.wavemaker.region: no fluid region in front of the paddle face "
-                         f"(x = {x1:g} m)")
-    return wm.still_water_level_m - min(bottoms)
+    """Still-water depth [m] of the near field just in front of the paddle, from its built particles
+    (:func:`mps.wavemaker.scene_depth_at_paddle`; the fluid regions' bounding boxes missed a bed raised under
+    them)."""
+    from mps.wavemaker import scene_depth_at_paddle
+
+    return scene_depth_at_paddle(nf)
 
 
 def wall_layers_for(nf: Any, h_section: float) -> np.ndarray:
@@ -156,6 +153,12 @@ def check_nest(scene: Any) -> tuple[list[str], float, float, np.ndarray]:
     notes = check_far_field_isolated(far, nest)
     if nf.wavemaker is None:
         raise ValueError("near_field.wavemaker: missing; the nest drives the near field through its paddle")
+    # the nest writes the paddle's stroke file and sets its absorber: the near field's own settings would be dropped
+    if nf.wavemaker.stroke_file is not None:
+        raise ValueError("near_field.wavemaker.stroke_file: a nest builds the stroke from the far field; leave it out")
+    if nf.wavemaker.absorption:
+        raise ValueError("near_field.wavemaker.absorption: in a nest, active absorption is nest.absorption (it "
+                         "needs the far field's target elevation); set that instead")
     t0, t1 = nest.window_s(nf.duration_s)
     # the near field's last step may overshoot its duration by up to one step (<= dt_max_s):
     # the stroke covers that too
@@ -167,9 +170,10 @@ def check_nest(scene: Any) -> tuple[list[str], float, float, np.ndarray]:
     Td = drift_period(far, nest)
     if Td is not None and far.duration_s < t1 + Td - 1e-9:
         raise ValueError(f"far_field.duration_s: {far.duration_s:g} s leaves {far.duration_s - t1:.4g} s of record "
-                         f"after the stroke window ({t0:g} … {t1:g} s), and the drift filter needs its cut-off period "
-                         f"T_d = {Td:.3g} s there (nest.drift_period_s; its wall velocity would be a few % off and "
-                         f"the paddle would walk in the last T_d): set it to at least {math.ceil(t1 + Td):g} s")
+                         f"after the stroke window ({t0:g} … {t1:g} s), and the stroke's zero-phase filters (drift, "
+                         f"Biesel) need T_d = {Td:.3g} s there (nest.drift_period_s; the wall velocity would be a few "
+                         f"% off and the paddle would walk in the last T_d): set it to at least "
+                         f"{math.ceil(t1 + Td):g} s")
     xs = next(s.x_m for s in far.sections if s.name == nest.section)
     h_sec = float(far.depth_at(xs))
     h_nf = near_field_depth_at_paddle(nf)

@@ -267,10 +267,11 @@ def build_stroke(sections_ds: xr.Dataset, section: str, kind: str, z_layers: Seq
     if not (np.all(np.isfinite(V_rec)) and np.all(np.isfinite(eta_rec))):
         raise ValueError(f"section '{section}' holds NaN/inf velocities or elevations")
 
-    # ---- 3. resample on [t0 - margin, t1 + margin] (margin for the zero-phase filter)
+    # ---- 3. resample on [t0 - margin, t1 + margin] (margin for the zero-phase filters: the drift filter's and the
+    # Biesel filter's, whose zero-padded FFT sees no wave past the ends: 19 % off in the last period without it)
     n = int(np.ceil(duration / dt - 1e-9))
     dt_eff = duration / n
-    margin = Td if drift else 0.0
+    margin = Td if (drift or piston_correction == "biesel") else 0.0
     m_lo = int(max(0, min(np.floor((t0 - t_rec[0]) / dt_eff + 1e-9), np.ceil(margin / dt_eff))))
     m_hi = int(max(0, min(np.floor((t_rec[-1] - t1) / dt_eff + 1e-9), np.ceil(margin / dt_eff))))
     i = np.arange(-m_lo, n + m_hi + 1)

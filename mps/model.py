@@ -781,12 +781,13 @@ class MPSModel:
         if wm is not None and wm.absorb and wm.t is not None:
             ds.attrs["absorption_drift_time_s"] = wm.tau
             ds.attrs["absorption_x_corr_min_m"], ds.attrs["absorption_x_corr_max_m"] = wm.x_corr_range
-            ds.attrs["absorption_saturated_steps"] = wm.saturated_steps
+            ds.attrs["absorption_saturated_steps"] = wm.absorption_clipped_steps
         if wm is not None and wm.make_up is not None and wm.t is not None:
             ds.attrs["volume_make_up_time_s"] = wm.tau_m
             ds.attrs["volume_make_up_m"], ds.attrs["volume_make_up_max_m"] = wm.x_make, wm.x_make_max
+            ds.attrs["volume_make_up_saturated_steps"] = wm.make_up_clipped_steps
         if wm is not None and (wm.absorb or wm.make_up is not None) and wm.t is not None:
-            # shared by the corrections: the flat bed they may use, the steps either was clipped in
+            # shared by the corrections: the flat bed they may use, the steps either (or both) was clipped in
             ds.attrs["paddle_flat_room_m"] = wm.flat_room
             ds.attrs["paddle_saturated_steps"] = wm.saturated_steps
         return {"probes.nc": ds}

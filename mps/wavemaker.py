@@ -54,11 +54,17 @@ from .errors import Diverged
 from .kernels.kinds import FLUID
 
 
+NO_PADDLE = ("near_field.wavemaker.region: the paddle has no particles; its water must lie on its +x side (the "
+             "wavemaker drives water at +x only) and the region must reach the lattice")
+
+
 class MovingWall:
     def __init__(self, opt, model):
         self._model = model
         P = model.particles
         self.idx = np.flatnonzero(P.moving == 1)
+        if self.idx.size == 0:
+            raise ValueError(NO_PADDLE)
         self.pid = P.pid[self.idx].copy()
         self.x_rest = P.x[self.idx].copy()
         self.z_rest = P.z[self.idx].copy()
@@ -70,7 +76,9 @@ class MovingWall:
         self.u_corr = 0.0
         self._t_last = 0.0
         self.room = (-opt.max_back_m, opt.max_forward_m)
-        self.saturated_steps = 0
+        self.saturated_steps = 0  # steps in which a correction (absorption, make-up, or both) was clipped
+        self.absorption_clipped_steps = 0
+        self.make_up_clipped_steps = 0
         self.err_mean = 0.0
         self.x_corr_range = [0.0, 0.0]
         self.tau = opt.absorption_drift_time_s
@@ -85,12 +93,12 @@ class MovingWall:
         self._X_placed = 0.0  # displacement the paddle stands at (it starts at rest, X = 0)
         self._X_new = None
         if opt.stroke_file is not None:
-            with xr.open_dataset(opt.stroke_file) as ds:
-                for v in ("z_layer", "X", "V"):
-                    if v not in ds:
+            with xr.open_dataset(opt.stroke_file, decode_times=False) as ds:
+                for v in ("time", "z_layer", "X", "V"):
+                    if v not in ds.variables:
                         raise ValueError(f"near_field.wavemaker.stroke_file: variable '{v}' missing in "
                                          f"{opt.stroke_file}")
-                self.t = ds["time"].values.astype(np.float64)
+                self.t = _stroke_seconds(ds["time"], opt.stroke_file)
                 zl = ds["z_layer"].values.astype(np.float64) + self.swl
                 self.X = ds["X"].transpose("time", "layer").values.astype(np.float64)
                 self.V = ds["V"].transpose("time", "layer").values.astype(np.float64)
@@ -99,6 +107,7 @@ class MovingWall:
                 # depth at the paddle: the stroke file's `h` (coupler contract), else SWL above the domain floor
                 self.depth = (float(ds.attrs["h"]) if "h" in ds.attrs
                               else self.swl - float(model.opt.domain.z_min_m))
+            _check_stroke(self.t, self.X, self.V, self.eta_target, model.opt.duration_s, opt.stroke_file)
             Xmin, Xmax = self.X.min(), self.X.max()
             if Xmin < -opt.max_back_m - 1e-12 or Xmax > opt.max_forward_m + 1e-12:
                 raise ValueError(
@@ -148,10 +157,16 @@ class MovingWall:
         X = (1 - a) * self.X[j] + a * self.X[j + 1]
         V = (1 - a) * self.V[j] + a * self.V[j + 1]
         P = self._model_particles
+        clipped = False
         if self.make_up is not None:
-            X, V = self._make_up(t, X, V)
+            X, V, c = self._make_up(t, X, V)
+            self.make_up_clipped_steps += c
+            clipped |= c
         if self.absorb:
-            target = (1 - a) * self.eta_target[j] + a * self.eta_target[j + 1]
+            # the surface is measured on the particles where the step starts (t_last): compare it with the
+            # target of that time, not of the step's end (one step's phase, 2 pi dt / T of the wave, read as error)
+            jm, am = self._interval(self._t_last)
+            target = (1 - am) * self.eta_target[jm] + am * self.eta_target[jm + 1]
             dt = t - self._t_last
             # high-passed elevation error: a steady offset (the lattice column settling by a fraction of d0,
             # a set-up at the face) is not a wave to absorb
@@ -159,12 +174,15 @@ class MovingWall:
             self.err_mean += (err - self.err_mean) * min(dt / self.tau, 1.0)
             u_c = absorption_velocity(err - self.err_mean, 0.0, self.depth,
                                       self._model.opt.fluid.gravity_m_s2) - self.x_corr / self.tau
-            x_new = self._clip_correction(self.x_corr + u_c * dt, X)
+            x_new, c = self._clip_correction(self.x_corr + u_c * dt, X)
+            self.absorption_clipped_steps += c
+            clipped |= c
             self.u_corr = (x_new - self.x_corr) / dt if dt > 0 else 0.0
             self.x_corr = x_new
             self.x_corr_range = [min(self.x_corr_range[0], x_new), max(self.x_corr_range[1], x_new)]
             X = X + self.x_corr
             V = V + self.u_corr
+        self.saturated_steps += clipped
         self._t_last = t
         # particles may have been re-sorted: find the paddle by its permanent ids
         idx = self._indices(P)
@@ -175,28 +193,29 @@ class MovingWall:
         self._X_placed = X_now
         self._V_now = V
 
-    def _clip_correction(self, x: float, X: np.ndarray) -> float:
-        """A uniform correction x (absorption, make-up) added to the layers' X, clipped so that every layer stays
-        inside the room, and forward only over the flat bed in front of the paddle (:func:`_flat_room`; the
-        limit never pulls X itself back); a clipped step is counted in ``saturated_steps``."""
+    def _clip_correction(self, x: float, X: np.ndarray) -> tuple[float, bool]:
+        """(x clipped, whether it was): a uniform correction x (absorption, make-up) added to the layers' X,
+        clipped so that every layer stays inside the room, and forward only over the flat bed in front of the
+        paddle (:func:`_flat_room`; the limit never pulls X itself back).  ``move`` counts a step with a clip
+        once in ``saturated_steps`` (and per correction in ``absorption_clipped_steps`` /
+        ``make_up_clipped_steps``)."""
         lo = self.room[0] - X.min()
         hi = max(min(self.room[1], self.flat_room) - X.max(), 0.0)
         if x < lo or x > hi:
-            self.saturated_steps += 1
-            return min(max(x, lo), hi)
-        return x
+            return min(max(x, lo), hi), True
+        return x, False
 
     def _make_up(self, t: float, X: np.ndarray, V: np.ndarray):
         """The volume make-up drift X_m (module docstring), added to every layer's X and V."""
         if self._make_up_probe is None:
             self._make_up_probe = next(p for p in self._model.probes if p.name == self.make_up)
         dt = t - self._t_last
-        x_new = self._clip_correction(
+        x_new, clipped = self._clip_correction(
             self.x_make + (self._make_up_probe.volume / self.depth - self.x_make) * min(dt / self.tau_m, 1.0), X)
         u = (x_new - self.x_make) / dt if dt > 0 else 0.0
         self.x_make = x_new
         self.x_make_max = max(self.x_make_max, x_new)
-        return X + x_new, V + u
+        return X + x_new, V + u, clipped
 
     def place(self) -> None:
         """Put the paddle at the displacement of the last ``move`` (after a pressure stage at theta < 1)."""
@@ -248,6 +267,24 @@ def _flat_room(P, idx, d0: float) -> float:
     return float(P.x[fixed].min() - face - d0) if fixed.any() else np.inf
 
 
+def scene_depth_at_paddle(opt) -> float:
+    """Still-water depth [m] of a near-field scene just in front of its paddle, from the water the scene builds:
+    SWL minus the bottom of the fluid particles within one spacing of the paddle's face at rest (a bed raised under
+    a fluid box is seen; the box's own bottom would not show it).  ValueError when no water stands there."""
+    from .geometry import build_particles
+
+    P = build_particles(opt)
+    idx = np.flatnonzero(P.moving == 1)
+    if idx.size == 0:
+        raise ValueError(NO_PADDLE)
+    d0 = opt.particle_spacing_m
+    face = float(P.x[idx].max())
+    sel = (P.kind == FLUID) & (P.x > face) & (P.x < face + 1.5 * d0)
+    if not sel.any():
+        raise ValueError(f"near_field.wavemaker.region: no water in front of the paddle face (x = {face:g} m)")
+    return float(opt.wavemaker.still_water_level_m - (P.z[sel].min() - 0.5 * d0))
+
+
 def scene_flat_room(opt) -> float:
     """:func:`_flat_room` of a near-field scene's paddle at rest (from the initial particles; inf without a
     wavemaker), for the coupler's check of the stroke before any run."""
@@ -256,7 +293,47 @@ def scene_flat_room(opt) -> float:
     if opt.wavemaker is None:
         return np.inf
     P = build_particles(opt)
-    return _flat_room(P, np.flatnonzero(P.moving == 1), opt.particle_spacing_m)
+    idx = np.flatnonzero(P.moving == 1)
+    if idx.size == 0:
+        raise ValueError(NO_PADDLE)
+    return _flat_room(P, idx, opt.particle_spacing_m)
+
+
+#: a stroke file's first sample must lie this close to t = 0 [s], and its first displacement to X = 0 [m]: the
+#: paddle is built at rest at t = 0 (a stroke from 0.5 s was extrapolated back to 0 and jumped 3.1 cm in the
+#: first step; one from X(0) = 2 cm moved the paddle 2 cm in 1 ms)
+STROKE_T0_S = 1e-6
+STROKE_X0_M = 1e-6
+
+
+def _stroke_seconds(time: xr.DataArray, path) -> np.ndarray:
+    """A stroke file's time [s] from its raw values: units ``s`` / ``second(s)`` / ``seconds since <date>`` (the
+    values are then seconds after that reference); other units are refused by name."""
+    units = str(time.attrs.get("units", "s")).strip()
+    head = units.split(" since ")[0].strip().lower()
+    if head not in ("s", "sec", "second", "seconds"):
+        raise ValueError(f"near_field.wavemaker.stroke_file: time units {units!r} in {path} are not seconds")
+    return np.asarray(time.values, np.float64)
+
+
+def _check_stroke(t, X, V, eta_target, duration_s: float, path) -> None:
+    """Refuse (``ValueError`` naming the key) a stroke history that cannot drive the run from rest at t = 0 to
+    ``duration_s``."""
+    key = f"near_field.wavemaker.stroke_file ({path})"
+    if t.ndim != 1 or t.size < 2:
+        raise ValueError(f"{key}: needs at least two time samples, has {t.size}")
+    if not np.all(np.isfinite(t)) or np.any(np.diff(t) <= 0):
+        raise ValueError(f"{key}: time must be finite and strictly increasing")
+    if abs(t[0]) > STROKE_T0_S:
+        raise ValueError(f"{key}: time must start at 0 s (the paddle starts at rest), starts at {t[0]:g} s")
+    if t[-1] < duration_s - 1e-9:
+        raise ValueError(f"{key}: the stroke ends at t = {t[-1]:g} s, before the run's duration_s = {duration_s:g} s")
+    for name, v in (("X", X), ("V", V), ("eta_target", eta_target)):
+        if not np.all(np.isfinite(v)):
+            raise ValueError(f"{key}: {name} holds NaN or inf")
+    if X.size and np.abs(X[0]).max() > STROKE_X0_M:
+        raise ValueError(f"{key}: X must start at 0 m (the paddle is built at rest), X(0) reaches "
+                         f"{np.abs(X[0]).max():g} m")
 
 
 def mean_period(t: np.ndarray, eta: np.ndarray, fallback: float = 10.0) -> float:

@@ -11,7 +11,8 @@ import pytest
 import xarray as xr
 
 from coupling.errors import SceneError
-from coupling.pipeline import check_far_field_isolated, near_field_depth_at_paddle, run_nest, wall_layers_for
+from coupling.pipeline import (check_far_field_isolated, check_nest, near_field_depth_at_paddle, run_nest,
+                              wall_layers_for)
 from coupling.scene import Scene
 from coupling.stroke import linear_section
 
@@ -154,8 +155,12 @@ def test_far_field_divergence_stops_before_the_coupler(tmp_path):
     (dict(nest__t_start_s=16.0), "ends after the far field"),
     # the window ends at 14 s, T_d = 8 T = 9.6 s: 3.6 s short
     (dict(nest__t_start_s=8.0), "far_field.duration_s: 20 s leaves 5.998 s of record after the stroke window "
-                                "(8 … 14.002 s), and the drift filter needs its cut-off period T_d = 9.6 s there"),
-    (dict(nest__t_start_s=8.0, nest__drift_period_s=7.0), "needs its cut-off period T_d = 7 s there"),
+                                "(8 … 14.002 s), and the stroke's zero-phase filters (drift, Biesel) need T_d = 9.6 "
+                                "s there"),
+    (dict(nest__t_start_s=8.0, nest__drift_period_s=7.0), "(drift, Biesel) need T_d = 7 s there"),
+    # the Biesel filter needs the record past the window too, with the drift filter off
+    (dict(nest__t_start_s=8.0, nest__drift_correction=False, nest__wavemaker="piston",
+          nest__piston_correction="biesel"), "(drift, Biesel) need T_d = 9.6 s there"),
     (dict(far__wavemaker=dict(type="regular", x_m=15.0, period_s=T, height_m=0.02)), "not seaward"),
     (dict(near__wavemaker=dict(region=dict(box_m=[-0.1, 0.0, 0.0, 0.45]), still_water_level_m=0.2,
                                max_back_m=0.2, max_forward_m=0.2)), "differs from the far-field depth"),
@@ -222,3 +227,30 @@ def test_layers_and_depth_helpers():
     assert notes == []  # 4 m sponge > one wavelength (1.98 m)
     short = make_scene(far__sponges=dict(right=dict(width_m=1.0)))
     assert "wavelengths" in check_far_field_isolated(short.far_field, short.nest)[0]
+
+
+def test_the_depth_at_the_paddle_is_the_waters_not_the_fluid_boxs():
+    """A bed raised under an unchanged fluid box: the water in front of the paddle is 0.2 m deep, the far field's
+    section 0.3 m; the bounding box's bottom read 0.3 m and the nest passed its depth check."""
+    walls = scene_dict()["near_field"]["walls"]
+    walls[0] = dict(box_m=[-0.3, 2.1, -0.1, 0.1])
+    scene = make_scene(near__walls=walls)
+    assert near_field_depth_at_paddle(scene.near_field) == pytest.approx(0.2)
+    with pytest.raises(ValueError, match="near-field depth at the paddle 0.2 m differs from the far-field depth"):
+        check_nest(scene)
+
+
+@pytest.mark.parametrize("key, value, message", [
+    ("absorption", True, "near_field.wavemaker.absorption: in a nest, active absorption is nest.absorption"),
+    ("stroke_file", "s.nc", "near_field.wavemaker.stroke_file: a nest builds the stroke from the far field"),
+])
+def test_a_nest_refuses_the_paddles_own_stroke_and_absorber(tmp_path, key, value, message):
+    """The nest writes the stroke and sets the absorber from nest.absorption: the near field's own settings were
+    dropped without a word (a sweep varying near_field.wavemaker.absorption ran every member without it)."""
+    wm = dict(scene_dict()["near_field"]["wavemaker"])
+    if key == "stroke_file":
+        (tmp_path / "s.nc").write_bytes(b"")
+        value = str(tmp_path / value)
+    wm[key] = value
+    with pytest.raises(ValueError, match=message):
+        check_nest(make_scene(near__wavemaker=wm))

@@ -299,3 +299,18 @@ def test_check_stroke_flat_bed_names_the_flat_bed_needed(airy, layers):
         check_stroke_flat_bed(st, xmax - 0.01)
     msg = _one_line(e)
     assert f"moves {xmax:.4g} m forward" in msg and "needs 0.01 m more flat bed" in msg
+
+
+def test_biesel_piston_without_drift_filter_keeps_its_record_margin():
+    """The Biesel filter's zero-padded FFT sees no wave past the window's ends: without the drift filter's margin
+    the wall velocity was 19 % off in the last period at kh = 2 (no ramp hides the end)."""
+    h, T_, a = 0.3, 0.8, 0.01
+    w = 2 * np.pi / T_
+    k = float(wavenumber(w, h))
+    sec = linear_section(h, [a], [T_], t=np.arange(0, 40, 0.005))
+    st = build_stroke(sec, "section", "piston", [-0.15], t_start=10.0, duration=10.0, ramp_s=2 * T_, drift=False,
+                      piston_correction="biesel", drift_period=8 * T_)
+    t = st.time.values
+    G, U = float(biesel_gain(w, h)), a * w / (k * h)
+    err = np.abs(st.V.values[:, 0] - G * U * np.cos(-w * (t + 10.0))) / (G * U)
+    assert err[t > 10.0 - T_].max() < 0.01 and err[(t > 3 * T_) & (t < 10.0 - 2 * T_)].max() < 0.01

@@ -17,12 +17,17 @@ def test_absorption_velocity_sign_and_size():
     assert absorption_velocity(0.0, 0.01, 0.4, 9.81) > 0
 
 
-def _model(tmp_path, absorption, extra_walls=(), extra_probes=(), **wavemaker):
-    t = np.linspace(0.0, 1.0, 201)
+def _stroke(t=None, eta_target=None):
+    t = np.linspace(0.0, 1.0, 201) if t is None else t
     X = 0.01 * np.sin(2 * np.pi * t)[:, None]
     V = (0.02 * np.pi * np.cos(2 * np.pi * t))[:, None]
-    xr.Dataset({"z_layer": ("layer", [-0.05]), "X": (("time", "layer"), X), "V": (("time", "layer"), V),
-                "eta_target": ("time", np.zeros_like(t))}, coords={"time": t}).to_netcdf(tmp_path / "s.nc")
+    return xr.Dataset({"z_layer": ("layer", [-0.05]), "X": (("time", "layer"), X), "V": (("time", "layer"), V),
+                       "eta_target": ("time", np.zeros_like(t) if eta_target is None else eta_target(t))},
+                      coords={"time": t})
+
+
+def _model(tmp_path, absorption, extra_walls=(), extra_probes=(), stroke=None, **wavemaker):
+    (_stroke() if stroke is None else stroke).to_netcdf(tmp_path / "s.nc")
     opt = NearField.model_validate(dict(
         duration_s=0.05, particle_spacing_m=0.01,
         domain=dict(x_min_m=-0.03, x_max_m=0.4, z_min_m=0.0, z_max_m=0.3),
@@ -298,3 +303,93 @@ def test_paddle_starts_with_the_strokes_velocity(tmp_path):
     v0 = 0.02 * np.pi
     np.testing.assert_array_equal(m.particles.vx[wm._indices(m.particles)], v0)
     assert np.all(wm.guard_rows()[2] == v0)
+
+
+def test_a_paddle_with_its_water_at_minus_x_is_refused():
+    """The wavemaker drives water on its +x side only; a paddle at the right-hand end had no particles, and the
+    run went on without it (the water ran free at 0.97 m/s)."""
+    opt = NearField.model_validate(dict(
+        duration_s=0.05, particle_spacing_m=0.01,
+        domain=dict(x_min_m=0.0, x_max_m=0.43, z_min_m=0.0, z_max_m=0.3),
+        fluid_regions=[dict(box_m=[0.0, 0.4, 0.0, 0.1])],
+        walls=[dict(box_m=[-0.2, 0.5, -0.06, 0.0]), dict(box_m=[-0.06, 0.0, -0.06, 0.3])],
+        wavemaker=dict(region=dict(box_m=[0.4, 0.46, 0.0, 0.3]), still_water_level_m=0.1, max_back_m=0.03,
+                       max_forward_m=0.03)))
+    with pytest.raises(ValueError, match=r"^near_field.wavemaker.region: the paddle has no particles; its water "
+                                         r"must lie on its \+x side"):
+        MPSModel(opt)
+
+
+def _late(ds):
+    return ds.assign_coords(time=ds.time + 0.5)
+
+
+def _x0(ds):
+    return ds.assign(X=ds.X + 0.02)
+
+
+def _nan(ds):
+    X = ds.X.values.copy()
+    X[50, 0] = np.nan
+    return ds.assign(X=(("time", "layer"), X))
+
+
+@pytest.mark.parametrize("make, message", [
+    (lambda: _stroke().drop_vars("time"), None),
+    (lambda: _stroke(np.array([0.0])), "needs at least two time samples, has 1"),
+    (lambda: _stroke(np.array([0.0, 0.5, 0.4, 1.0])), "time must be finite and strictly increasing"),
+    (lambda: _stroke(np.linspace(0.0, 0.02, 5)), r"the stroke ends at t = 0.02 s, before the run's duration_s = "
+                                                 r"0.05 s"),
+    (lambda: _nan(_stroke()), "X holds NaN or inf"),
+    (lambda: _late(_stroke()), r"time must start at 0 s \(the paddle starts at rest\), starts at 0.5 s"),
+    (lambda: _x0(_stroke()), r"X must start at 0 m \(the paddle is built at rest\), X\(0\) reaches 0.02 m"),
+], ids=["no_time", "one_sample", "decreasing", "ends_early", "nan", "late_start", "x0"])
+def test_a_stroke_file_that_cannot_drive_the_run_is_refused(tmp_path, make, message):
+    """Each of these validated and then diverged, crashed, or ran with the paddle jumping 2-3 cm in its first
+    step (a late start was extrapolated back to t = 0)."""
+    if message is None:  # a variable missing: named with the file
+        message, head = "variable 'time' missing in .*s.nc", r"^near_field.wavemaker.stroke_file: "
+    else:
+        head = r"^near_field.wavemaker.stroke_file \(.*s.nc\): "
+    with pytest.raises(ValueError, match=head + message):
+        _model(tmp_path, absorption=False, stroke=make())
+
+
+def test_a_stroke_file_with_cf_time_units_reads_seconds(tmp_path):
+    """``seconds since <date>``: xarray would decode the times to datetime64 and a float cast read them in
+    nanoseconds (the paddle went to x = 1008 m); the stroke's own seconds are used."""
+    ds = _stroke()
+    ds.time.attrs["units"] = "seconds since 2000-01-01 00:00:00"
+    m = _model(tmp_path, absorption=False, stroke=ds)
+    np.testing.assert_array_equal(m.wavemaker.t, np.linspace(0.0, 1.0, 201))
+    ds.time.attrs["units"] = "hours"
+    with pytest.raises(ValueError, match=r"time units 'hours' in .*s.nc are not seconds"):
+        _model(tmp_path, absorption=False, stroke=ds)
+
+
+def test_a_step_with_both_corrections_clipped_counts_once(tmp_path):
+    """paddle_saturated_steps counts steps (the report gives it as 'N of M steps'); a step where the absorber
+    and the make-up are both clipped had counted twice."""
+    m = _model(tmp_path, absorption=True, volume_make_up="q", volume_make_up_time_s=1e-3)
+    wm = m.wavemaker
+    wm._measure_eta = lambda P: -0.05  # a deficit for ever pushes the absorber forward
+    next(p for p in m.probes if p.name == "q").volume = 0.01  # owes 0.1 m of make-up, more than the room
+    for k in range(100):
+        wm.move(1e-3 * (k + 1))
+    assert wm.make_up_clipped_steps > 50 and wm.absorption_clipped_steps > 50
+    assert wm.saturated_steps <= 100
+    assert wm.saturated_steps == max(wm.make_up_clipped_steps, wm.absorption_clipped_steps) or (
+        wm.saturated_steps < wm.make_up_clipped_steps + wm.absorption_clipped_steps)
+
+
+def test_absorption_compares_the_surface_with_the_target_of_the_same_time(tmp_path):
+    """The surface is measured on the particles where the step starts; a surface that is exactly the target
+    there is no error to absorb. With the target read at the step's end the absorber took one step's phase of
+    the wave (2 pi dt / T of its height) for a reflection."""
+    target = lambda t: 0.01 * np.sin(2 * np.pi * t)  # noqa: E731
+    m = _model(tmp_path, absorption=True, stroke=_stroke(eta_target=target))
+    wm = m.wavemaker
+    wm._measure_eta = lambda P: float(target(wm._t_last))  # the surface at the time the particles stand
+    for k in range(100):
+        wm.move(0.005 * (k + 1))
+    assert abs(wm.x_corr) < 1e-12 and abs(wm.err_mean) < 1e-12
