@@ -42,6 +42,9 @@ NG = fv.NG
 #: tests/validation/test_bous_wet_dry.py with dispersion_min_depth_m = min_depth_m = 1e-3, spread_cells 0 clipped
 #: 3e-4 m^2 in and ran up to 1.4 x the law) and stops the run.
 CLIP_TOLERANCE = 1e-3
+#: an internal source may not reach dry land with more than this share of its peak (a T = 4 s source whose
+#: Gaussian covered 67 land cells made 2e-4 m^2 of water in 4 periods and flooded the beach above SWL)
+SOURCE_LAND_SHAPE = 1e-6
 __version__ = "0.1.0"
 
 
@@ -344,6 +347,14 @@ class BoussinesqModel:
         xa = gr.x_all
         sel = np.nonzero((np.abs(xa - w.x_m) <= r) & (np.arange(gr.n) >= NG) & (np.arange(gr.n) < gr.n - NG))[0]
         shape = np.exp(-beta * (xa[sel] - w.x_m) ** 2)
+        if self.wd is not None:  # on dry land the source's troughs are clipped away: a net mass source
+            land = (gr.h[sel] <= self.wd.min_depth_m) & (shape > SOURCE_LAND_SHAPE)
+            if land.any():
+                reach = math.sqrt(math.log(1.0 / SOURCE_LAND_SHAPE) / beta)
+                raise ValueError(f"wavemaker.x_m: the source's Gaussian ({w.x_m:g} ± {reach:.3g} m, down to "
+                                 f"{SOURCE_LAND_SHAPE:g} of its peak) reaches dry land at x = "
+                                 f"{float(xa[sel][land].min()):.4g} m, where its troughs would be clipped into water "
+                                 f"made up: move x_m seaward or lower width_factor")
         self.source = SourceTerm(gr, (shape, int(sel[0])), D, om, ph, w.ramp_s,
                                  0.0 if self.wd is None else self.wd.min_depth_m)
         self.terms.append(self.source)

@@ -168,7 +168,9 @@ class Friction(_Strict):
 
 class Breaking(_Strict):
     """Tonelli & Petti (2009) switch: cells with |eta|/h above threshold_on drop the dispersive terms
-    (nonlinear shallow water) until |eta|/h falls below threshold_off."""
+    (nonlinear shallow water); the breaking set, widened by spread_cells, keeps every cell in it, and every cell a
+    bore carries it into, while |eta|/h stays above threshold_off (the state travels with the wave; it also
+    spreads spread_cells per step through any water above threshold_off touching it: kernels/fv.breaking_mask)."""
 
     type: Literal["tonelli_petti"]
     threshold_on: float = Field(0.8, gt=0, le=2.0, description="|eta|/h that starts breaking (-)")
@@ -185,7 +187,14 @@ class Breaking(_Strict):
 class KennedyBreaking(_Strict):
     """Kennedy et al. (2000) eddy-viscosity breaking: P_t += [nu (H u)_x]_x, nu = B delta_b^2 H eta_t, with
     B = 0 / (eta_t/eta_t* - 1) / 1 for eta_t below eta_t* / up to 2 eta_t* / above, and eta_t* falling from
-    eta_t_initial to eta_t_final sqrt(g h) over T* = t_star_factor sqrt(h/g) after breaking starts in a cell."""
+    eta_t_initial to eta_t_final sqrt(g h) over T* = t_star_factor sqrt(h/g) after breaking starts in a cell.
+
+    The age t - t0 is the cell's, not the breaking event's as in Kennedy et al. (2000): each cell a moving bore
+    enters starts at age 0, so eta_t* stays near eta_t_initial (Hansen & Svendsen, 2026-12-25 review: age / T*
+    at most 0.37, no breaking cell-step reached the final threshold, median eta_t* 0.62 sqrt(g h)). That is one
+    reason this model dissipates too little in the inner surf zone (README, Mase & Kirby). Handing a newly
+    breaking cell its breaking neighbour's t0 lowered the inner surf zone's heights but started breaking too
+    early (wave-height RMS 0.146 against 0.138): not adopted."""
 
     type: Literal["kennedy"]
     delta_b: float = Field(1.2, gt=0, le=5.0, description="mixing-length factor (-)")

@@ -61,3 +61,15 @@ def test_a_source_reaching_dry_cells_runs():
     m = BoussinesqModel.from_options(opt)
     m.run()
     assert np.all(np.isfinite(m.eta)) and np.all(np.isfinite(m.u))
+
+
+def test_a_source_whose_gaussian_covers_dry_land_is_refused():
+    """On dry land the positivity fix clips the source's troughs and keeps its crests: a T = 4 s source at 1 m from
+    the shoreline (67 of its cells on land) made 2e-4 m^2 of water in four periods and flooded the beach above SWL.
+    It is refused when it is built; the narrow one above, whose tail reaches land below 1e-6 of its peak, runs."""
+    opt = FarField(duration_s=16.0, x_min_m=0, x_max_m=20, dx_m=0.05, wet_dry={},
+                   bathymetry=[[0, 0.5], [8, 0.5], [20, -0.3]],
+                   wavemaker={"type": "regular", "x_m": 14.5, "period_s": 4.0, "height_m": 0.004, "width_factor": 2.0})
+    with pytest.raises(ValueError, match=r"wavemaker.x_m: the source's Gaussian \(14.5 ± 2.68 m, down to 1e-06 of "
+                                         r"its peak\) reaches dry land at x = 15.5"):
+        BoussinesqModel.from_options(opt)
