@@ -212,13 +212,6 @@ class WetDry(_Strict):
         0.01, gt=0, description="dispersive terms off where the local water depth H is below this [m]")
     spread_cells: int = Field(2, ge=0, le=50, description="the no-dispersion zone is widened by this many cells")
 
-    @model_validator(mode="after")
-    def _dispersion_above_dry(self):
-        if self.dispersion_min_depth_m <= self.min_depth_m:
-            raise ValueError(f"dispersion_min_depth_m ({self.dispersion_min_depth_m:g}) must exceed min_depth_m "
-                             f"({self.min_depth_m:g}): dispersive terms in near-dry cells make up water")
-        return self
-
 
 BreakingModel = Annotated[Union[Breaking, KennedyBreaking], Field(discriminator="type")]
 
@@ -320,6 +313,11 @@ class FarField(_Strict):
     def _check(self):
         if not self.x_max_m > self.x_min_m:
             raise ValueError("x_max_m must be larger than x_min_m")
+        wd = self.wet_dry
+        if wd is not None and self.equations != "nswe" and wd.dispersion_min_depth_m <= wd.min_depth_m:
+            raise ValueError(f"wet_dry.dispersion_min_depth_m = {wd.dispersion_min_depth_m:g} must exceed "
+                             f"wet_dry.min_depth_m ({wd.min_depth_m:g}): dispersive terms in near-dry cells make up "
+                             f"water")
         n = (self.x_max_m - self.x_min_m) / self.dx_m
         if n < 8:
             raise ValueError(f"dx_m = {self.dx_m} gives {n:.1f} cells: need at least 8")

@@ -406,17 +406,25 @@ def _walk(root: type[BaseModel], loc: tuple) -> tuple[list[Any], list[type[BaseM
 _NUMBERS = (int, float)
 
 
+def _is_container(tp: Any) -> bool:
+    """A model, or a list / tuple / set / mapping type (bare or parametrised)."""
+    origin = get_origin(tp) or tp
+    return _is_model(tp) or (isinstance(origin, type) and issubclass(origin, (list, tuple, set, frozenset, dict)))
+
+
 def _boolean_for_number(data: Any, cands: list[Any], parts: list[Any]) -> str | None:
     """``"<key>: must be a number, not true"`` for the first YAML boolean given to a key whose every possible type
     is a number (pydantic's lax mode reads ``duration_s: true`` as 1.0), else None.  Walks the scene mapping with
-    the schema's types; a key the types lose track of (``Any``, a union with a non-number member) is let be."""
+    the schema's types; a scalar is judged by a union's scalar members (``float | list[...]``: the float), and a
+    key the types lose track of (``Any``, a union with a non-number scalar member) is let be."""
     flat = [m for t in cands for m in _expand(t)]
     if isinstance(data, dict):
         items = data.items()
     elif isinstance(data, (list, tuple)):
         items = enumerate(data)
     else:
-        if isinstance(data, bool) and flat and all(m in _NUMBERS for m in flat):
+        scalars = [m for m in flat if not _is_container(m)]  # a scalar meets a union's scalar members only
+        if isinstance(data, bool) and scalars and all(m in _NUMBERS for m in scalars):
             return f"{_join(parts)}: must be a number, not {str(data).lower()}"
         return None
     for key, value in items:

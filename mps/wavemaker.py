@@ -107,7 +107,9 @@ class MovingWall:
                 # depth at the paddle: the stroke file's `h` (coupler contract), else SWL above the domain floor
                 self.depth = (float(ds.attrs["h"]) if "h" in ds.attrs
                               else self.swl - float(model.opt.domain.z_min_m))
-            _check_stroke(self.t, self.X, self.V, self.eta_target, model.opt.duration_s, opt.stroke_file)
+            # the run's last step may end up to one step past duration_s, and move() refuses a t past the record
+            _check_stroke(self.t, self.X, self.V, self.eta_target,
+                          model.opt.duration_s + model.opt.numerics.dt_max_s, opt.stroke_file)
             Xmin, Xmax = self.X.min(), self.X.max()
             if Xmin < -opt.max_back_m - 1e-12 or Xmax > opt.max_forward_m + 1e-12:
                 raise ValueError(
@@ -151,7 +153,7 @@ class MovingWall:
         (``place`` completes the move)."""
         if self.t is None:
             return
-        if t > self.t[-1] + 1e-9:
+        if t > self.t[-1] + STROKE_T_REL * max(1.0, self.t[-1]):
             raise Diverged(f"near field: the stroke history ends at t = {self.t[-1]:.3f} s, before the run")
         j, a = self._interval(t)
         X = (1 - a) * self.X[j] + a * self.X[j + 1]
@@ -163,9 +165,10 @@ class MovingWall:
             self.make_up_clipped_steps += c
             clipped |= c
         if self.absorb:
-            # the surface is measured on the particles where the step starts (t_last): compare it with the
+            # the surface is measured on the particles as they stand now: where the step started (t_last) moved
+            # on by theta dt u* (numerics.pressure_stage_theta; the explicit stage ran first): compare it with the
             # target of that time, not of the step's end (one step's phase, 2 pi dt / T of the wave, read as error)
-            jm, am = self._interval(self._t_last)
+            jm, am = self._interval(self._t_last + theta * (t - self._t_last))
             target = (1 - am) * self.eta_target[jm] + am * self.eta_target[jm + 1]
             dt = t - self._t_last
             # high-passed elevation error: a steady offset (the lattice column settling by a fraction of d0,
@@ -304,6 +307,8 @@ def scene_flat_room(opt) -> float:
 #: first step; one from X(0) = 2 cm moved the paddle 2 cm in 1 ms)
 STROKE_T0_S = 1e-6
 STROKE_X0_M = 1e-6
+#: relative shortfall of a stroke's end time taken as rounding (float32 times: 6e-8)
+STROKE_T_REL = 1e-6
 
 
 def _stroke_seconds(time: xr.DataArray, path) -> np.ndarray:
@@ -316,9 +321,10 @@ def _stroke_seconds(time: xr.DataArray, path) -> np.ndarray:
     return np.asarray(time.values, np.float64)
 
 
-def _check_stroke(t, X, V, eta_target, duration_s: float, path) -> None:
+def _check_stroke(t, X, V, eta_target, t_end: float, path) -> None:
     """Refuse (``ValueError`` naming the key) a stroke history that cannot drive the run from rest at t = 0 to
-    ``duration_s``."""
+    ``t_end`` (the run's duration_s + dt_max_s: its last step may overshoot by up to a step; a float32 record
+    may fall short by its rounding, STROKE_T_REL)."""
     key = f"near_field.wavemaker.stroke_file ({path})"
     if t.ndim != 1 or t.size < 2:
         raise ValueError(f"{key}: needs at least two time samples, has {t.size}")
@@ -326,8 +332,9 @@ def _check_stroke(t, X, V, eta_target, duration_s: float, path) -> None:
         raise ValueError(f"{key}: time must be finite and strictly increasing")
     if abs(t[0]) > STROKE_T0_S:
         raise ValueError(f"{key}: time must start at 0 s (the paddle starts at rest), starts at {t[0]:g} s")
-    if t[-1] < duration_s - 1e-9:
-        raise ValueError(f"{key}: the stroke ends at t = {t[-1]:g} s, before the run's duration_s = {duration_s:g} s")
+    if t[-1] < t_end - STROKE_T_REL * max(1.0, t_end):
+        raise ValueError(f"{key}: the stroke ends at t = {t[-1]:.9g} s; the run needs it to {t_end:.9g} s (duration_s "
+                         f"+ numerics.dt_max_s: the last step may overshoot by up to a step)")
     for name, v in (("X", X), ("V", V), ("eta_target", eta_target)):
         if not np.all(np.isfinite(v)):
             raise ValueError(f"{key}: {name} holds NaN or inf")

@@ -54,6 +54,9 @@ def test_a_wet_dry_clip_beyond_round_off_stops_the_run():
 
 
 def test_dispersion_must_stop_above_the_dry_depth():
-    with pytest.raises(ValueError, match="dispersion_min_depth_m .* must exceed min_depth_m"):
-        FarField(duration_s=1.0, x_min_m=0, x_max_m=10, dx_m=0.05, bathymetry=[[0, 0.5], [10, -0.2]],
-                 wet_dry={"min_depth_m": 1e-3, "dispersion_min_depth_m": 1e-3})
+    kw = dict(duration_s=1.0, x_min_m=0, x_max_m=10, dx_m=0.05, bathymetry=[[0, 0.5], [10, -0.2]],
+              wet_dry={"min_depth_m": 1e-3, "dispersion_min_depth_m": 1e-3})
+    with pytest.raises(ValueError, match=r"wet_dry.dispersion_min_depth_m = 0.001 must exceed wet_dry.min_depth_m "
+                                         r"\(0.001\)"):
+        FarField(**kw)
+    FarField(**kw, equations="nswe")  # no dispersive terms: nothing to keep out of near-dry cells

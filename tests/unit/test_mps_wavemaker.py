@@ -338,12 +338,14 @@ def _nan(ds):
     (lambda: _stroke().drop_vars("time"), None),
     (lambda: _stroke(np.array([0.0])), "needs at least two time samples, has 1"),
     (lambda: _stroke(np.array([0.0, 0.5, 0.4, 1.0])), "time must be finite and strictly increasing"),
-    (lambda: _stroke(np.linspace(0.0, 0.02, 5)), r"the stroke ends at t = 0.02 s, before the run's duration_s = "
-                                                 r"0.05 s"),
+    (lambda: _stroke(np.linspace(0.0, 0.02, 5)), r"the stroke ends at t = 0.02 s; the run needs it to 0.051 s "
+                                                 r"\(duration_s \+ numerics.dt_max_s"),
+    # the run's last step may end past duration_s: a stroke ending there stopped the run at that step
+    (lambda: _stroke(np.linspace(0.0, 0.0505, 5)), r"the stroke ends at t = 0.0505 s; the run needs it to 0.051 s"),
     (lambda: _nan(_stroke()), "X holds NaN or inf"),
     (lambda: _late(_stroke()), r"time must start at 0 s \(the paddle starts at rest\), starts at 0.5 s"),
     (lambda: _x0(_stroke()), r"X must start at 0 m \(the paddle is built at rest\), X\(0\) reaches 0.02 m"),
-], ids=["no_time", "one_sample", "decreasing", "ends_early", "nan", "late_start", "x0"])
+], ids=["no_time", "one_sample", "decreasing", "ends_early", "ends_at_duration", "nan", "late_start", "x0"])
 def test_a_stroke_file_that_cannot_drive_the_run_is_refused(tmp_path, make, message):
     """Each of these validated and then diverged, crashed, or ran with the paddle jumping 2-3 cm in its first
     step (a late start was extrapolated back to t = 0)."""
@@ -353,6 +355,17 @@ def test_a_stroke_file_that_cannot_drive_the_run_is_refused(tmp_path, make, mess
         head = r"^near_field.wavemaker.stroke_file \(.*s.nc\): "
     with pytest.raises(ValueError, match=head + message):
         _model(tmp_path, absorption=False, stroke=make())
+
+
+def test_a_float32_stroke_time_ending_at_the_run_end_is_taken(tmp_path):
+    """float32(0.051) is 0.05099999...: a rounding, not a short record."""
+    ds = _stroke(np.linspace(0.0, 0.051, 52))
+    ds = ds.assign_coords(time=ds.time.astype(np.float32))
+    assert float(ds.time[-1]) < 0.051
+    m = _model(tmp_path, absorption=False, stroke=ds)
+    while m.t < 0.05:
+        m.step()
+    assert m.t <= 0.051 + 1e-9
 
 
 def test_a_stroke_file_with_cf_time_units_reads_seconds(tmp_path):
@@ -374,12 +387,21 @@ def test_a_step_with_both_corrections_clipped_counts_once(tmp_path):
     wm = m.wavemaker
     wm._measure_eta = lambda P: -0.05  # a deficit for ever pushes the absorber forward
     next(p for p in m.probes if p.name == "q").volume = 0.01  # owes 0.1 m of make-up, more than the room
+    clip, step, hits = wm._clip_correction, [0], []
+
+    def logged(x, X):
+        out = clip(x, X)
+        if out[1]:
+            hits.append(step[0])
+        return out
+
+    wm._clip_correction = logged
     for k in range(100):
+        step[0] = k
         wm.move(1e-3 * (k + 1))
     assert wm.make_up_clipped_steps > 50 and wm.absorption_clipped_steps > 50
-    assert wm.saturated_steps <= 100
-    assert wm.saturated_steps == max(wm.make_up_clipped_steps, wm.absorption_clipped_steps) or (
-        wm.saturated_steps < wm.make_up_clipped_steps + wm.absorption_clipped_steps)
+    assert wm.make_up_clipped_steps + wm.absorption_clipped_steps == len(hits)
+    assert wm.saturated_steps == len(set(hits)) < len(hits)
 
 
 def test_absorption_compares_the_surface_with_the_target_of_the_same_time(tmp_path):
@@ -389,7 +411,10 @@ def test_absorption_compares_the_surface_with_the_target_of_the_same_time(tmp_pa
     target = lambda t: 0.01 * np.sin(2 * np.pi * t)  # noqa: E731
     m = _model(tmp_path, absorption=True, stroke=_stroke(eta_target=target))
     wm = m.wavemaker
-    wm._measure_eta = lambda P: float(target(wm._t_last))  # the surface at the time the particles stand
-    for k in range(100):
-        wm.move(0.005 * (k + 1))
-    assert abs(wm.x_corr) < 1e-12 and abs(wm.err_mean) < 1e-12
+    for theta in (0.0, 0.5):  # the particles stand at t_last + theta dt when move() measures them
+        wm.x_corr = wm.err_mean = wm._t_last = 0.0
+        # the surface is the stroke file's target (linear between its samples) at that time
+        wm._measure_eta = lambda P: float(np.interp(wm._t_last + theta * 0.005, wm.t, wm.eta_target))
+        for k in range(100):
+            wm.move(0.005 * (k + 1), theta)
+        assert abs(wm.x_corr) < 1e-12 and abs(wm.err_mean) < 1e-12

@@ -268,6 +268,9 @@ def test_yaml_1_1_booleans_are_no_numbers(tmp_path, old, new, expected):
     ("x_m: 0.15, still", "x_m: true, still", "near_field.probes[1].x_m: must be a number, not true"),
     ("probe_interval_s: 0.005", "probe_interval_s: 0.005\noutput: {snapshot_interval_s: true}",
      "output.snapshot_interval_s: must be a number, not true"),
+    # a float | list union: the scalar meets the float
+    ("probe_interval_s: 0.005", "probe_interval_s: 0.005\n  inflows: [{name: i, region: {box_m: [-0.3, 0.0, 0.0, "
+     "0.2]}, direction: '+x', flow_rate_m2_s: true}]", "near_field.inflows[0].flow_rate_m2_s: must be a number, not true"),
 ])
 def test_booleans_are_no_numbers(tmp_path, old, new, expected):
     """pydantic's lax mode reads a YAML true as 1.0 (``duration_s: true`` ran a 1 s simulation); a key whose
