@@ -104,6 +104,7 @@ class CGJacobi:
         self.tol = tol
         self.maxiter = maxiter
         self.last_iterations = 0
+        self.last_residual = 0.0
 
     def invalidate(self) -> None:
         pass
@@ -115,6 +116,7 @@ class CGJacobi:
         x = np.ascontiguousarray(x0, dtype=np.float64)
         it, res = pcg_jacobi(*unsigned(A), b, x, self.tol, self.maxiter)
         self.last_iterations = it
+        self.last_residual = float(res)
         return x, (0 if res <= self.tol else it)
 
 
@@ -215,6 +217,7 @@ class CGAMG:
         self._age = 0
         self._fresh_iters = None
         self.last_iterations = 0
+        self.last_residual = 0.0
         self.setups = 0
 
     def invalidate(self) -> None:
@@ -245,12 +248,16 @@ class CGAMG:
         x = np.ascontiguousarray(x0, dtype=np.float64)
         it, res = amg.pcg_amg(*unsigned(A), b, x, self.tol, self.maxiter, *self._flat)
         self._age += 1
+        self.last_iterations = it
+        self.last_residual = float(res)
+        if res > self.tol:  # the cap reached: no fresh count to measure reuse by; a new hierarchy next time
+            self._flat = None
+            return x, it
         if self._fresh_iters is None:
             self._fresh_iters = it
         else:
             self._excess += max(it - self._fresh_iters, 0)
-        self.last_iterations = it
-        return x, (0 if res <= self.tol else it)
+        return x, 0
 
 
 AUTO_AMG_UNKNOWNS = 3_000

@@ -20,8 +20,9 @@ One step (seed eqs 2-13):
 5. after a good step: crossing counters, outflow removal (ids of recycled particles go to their inflow's pool),
    inflow columns past their opening become fluid with new columns behind (mps.inflow), and the particle ledger
    initial + inflow - outflow = current fluid, exactly;
-6. checks: any NaN/inf, a fluid particle outside the domain, or dt below ``dt_min_s`` raises ``Diverged``
-   and restores the state of the last good step.
+6. checks: any NaN/inf, a fluid particle outside the domain, dt below ``dt_min_s``, or a pressure solve at the
+   CG iteration cap with a residual above ``PPE_STOP_RESIDUAL`` raises ``Diverged`` and restores the state of the
+   last good step.
 
 dt follows the Courant condition of eq 12, dt = min(alpha_dt d0 / u_max, dt_max), also bounded by the viscous
 limit 0.125 d0^2/nu, by SURFACE_WAVE_FRACTION = 0.2 of the period of the shortest surface wave the lattice
@@ -81,6 +82,10 @@ COLLISION_PASSES = 4
 
 # dt <= this fraction of the period of the lattice's shortest surface wave (module doc)
 SURFACE_WAVE_FRACTION = 0.2
+#: a pressure solve that reaches the CG iteration cap (Jacobi 10 000, AMG 2 000) with its relative residual above
+#: this stops the run (``Diverged``, the step undone): such a pressure is no solution (a cap of 20 left residuals of
+#: 0.6-1.2, which the step had used); below it, the solve is counted (``ppe_unconverged_solves`` in probes.nc)
+PPE_STOP_RESIDUAL = 1e-3
 CELL_REACH = 2  # background cells of r_list / CELL_REACH; the neighbour scan covers CELL_REACH cells each side
 
 
@@ -560,7 +565,12 @@ class MPSModel:
         tm["ppe_assembly"] += c3 - c2
         sol, info = self.solver.solve(A, b, P.p[:m].copy())
         self.ppe_iterations += self.solver.last_iterations
-        if info != 0:
+        if info != 0:  # the iteration cap reached
+            res = self.solver.last_residual
+            if not res <= PPE_STOP_RESIDUAL:
+                raise Diverged(f"near field: the pressure solve did not converge at t = {self.t:.4f} s: relative "
+                               f"residual {res:.3g} after {self.solver.last_iterations} iterations (tolerance "
+                               f"{self.solver.tol:g})")
             self.ppe_unconverged += 1
         if not np.all(np.isfinite(sol)):
             raise Diverged(f"near field: the pressure solve returned non-finite values at t = {self.t:.4f} s")
@@ -771,6 +781,7 @@ class MPSModel:
             ds.attrs[f"return_pump_{w.name}_owed_max_m2"] = w.owed_max
         if self.p_floor is not None:
             ds.attrs["tension_floor_Pa"], ds.attrs["tension_floor_hits"] = self.p_floor, self.tension_floor_hits
+        ds.attrs["ppe_unconverged_solves"] = self.ppe_unconverged  # cap reached, residual under PPE_STOP_RESIDUAL
         if self.collision is not None:
             ds.attrs["collision_repasses"] = self.collision_repasses
         if self.wall_guard is not None:
