@@ -280,16 +280,18 @@ def _run_dask(jobs, n, threads, processes, done) -> None:
             LocalCluster(n_workers=n, threads_per_worker=1, processes=processes, dashboard_address=None,
                          silence_logs=logging.ERROR) as cluster, Client(cluster) as client:
         futures = {client.submit(run_member, f, d, how, pure=False, retries=0): k for k, f, d, how in jobs}
+        t_submit = time.perf_counter()
         try:
             for fut in as_completed(futures):
                 k = futures[fut]
+                waited = time.perf_counter() - t_submit  # a failed task reports no wall time: since submission
                 try:
                     result = fut.result()
                 except KilledWorker:
-                    result = (-1, float("nan"), "KilledWorker: the worker process running this member died "
-                                                "(killed, or out of memory); sweep --resume runs it again")
+                    result = (-1, waited, "KilledWorker: the worker process running this member died "
+                                          "(killed, or out of memory); sweep --resume runs it again")
                 except Exception as exc:  # noqa: BLE001 - any other failure of the task
-                    result = (-1, float("nan"), f"{type(exc).__name__}: {' '.join(str(exc).split())}")
+                    result = (-1, waited, f"{type(exc).__name__}: {' '.join(str(exc).split())}")
                 done(k, result)
         except KeyboardInterrupt:
             client.cancel(list(futures))

@@ -257,6 +257,7 @@ def test_a_member_whose_worker_dies_is_failed_not_retried(scene_file, tmp_path, 
     (row,) = _table(out)
     assert row["status"] == "failed" and row["exit_code"] == "-1", row
     assert row["message"].startswith("KilledWorker: the worker process running this member died")
+    assert float(row["wall_s"]) >= 0.0  # the time since submission, not nan
 
 
 def test_a_vary_value_read_as_a_date_is_one_line(scene_file, tmp_path, fake_solvers, capsys):
