@@ -149,6 +149,21 @@ def _lattice_box(region, d0: float, tol: float) -> tuple[int, int, int, int]:
             int(np.ceil((z0 - tol) / d0 - 0.5)), int(np.floor((z1 + tol) / d0 - 0.5)))
 
 
+def paddle_wall_overlap(opt: NearField) -> int | None:
+    """The index of the first wall that holds lattice points of the (box) paddle region, or None."""
+    d0 = opt.particle_spacing_m
+    tol = 1e-9 * d0
+    i0, i1, k0, k1 = _lattice_box(opt.wavemaker.region, d0, tol)
+    if i1 < i0 or k1 < k0:
+        return None
+    gi, gk = np.meshgrid(np.arange(i0, i1 + 1, dtype=float), np.arange(k0, k1 + 1, dtype=float), indexing="ij")
+    pts = np.column_stack([(gi.ravel() + 0.5) * d0, (gk.ravel() + 0.5) * d0])
+    for j, w in enumerate(opt.walls):
+        if _inside(pts, [w], tol).any():
+            return j
+    return None
+
+
 def inflow_layout_problem(opt: NearField) -> str | None:
     """The first problem of the inflow ducts' layout on the particle lattice, as ``"inflows[k]...: <problem>"``
     (None if there is none); options.NearField refuses it, and ``build_particles`` again for options that skipped
@@ -252,15 +267,16 @@ def build_particles(opt: NearField) -> Particles:
     if problem is not None:
         raise ValueError(f"near_field.{problem}")
     nl = wall_layers(opt.numerics.re_density, opt.numerics.re_laplacian)
-    regions = list(opt.fluid_regions) + list(opt.walls)
     solids = list(opt.walls)
     paddle = [opt.wavemaker.region] if opt.wavemaker is not None else []
-    regions += paddle + [f.region for f in opt.inflows]
     dom = opt.domain
-    bx0 = min([dom.x_min_m] + [r.bounds()[0] for r in regions]) - (nl + 1) * d0
-    bx1 = max([dom.x_max_m] + [r.bounds()[1] for r in regions]) + (nl + 1) * d0
-    bz0 = min([dom.z_min_m] + [r.bounds()[2] for r in regions]) - (nl + 1) * d0
-    bz1 = max([dom.z_max_m] + [r.bounds()[3] for r in regions]) + (nl + 1) * d0
+    # the lattice window: the domain, the paddle and the ducts (which may reach out of it), nl + 1 rows around;
+    # walls and water beyond it hold no particle anyway (a 200 m wide bed box asked for 50 M lattice points)
+    movers = paddle + [f.region for f in opt.inflows]
+    bx0 = min([dom.x_min_m] + [r.bounds()[0] for r in movers]) - (nl + 1) * d0
+    bx1 = max([dom.x_max_m] + [r.bounds()[1] for r in movers]) + (nl + 1) * d0
+    bz0 = min([dom.z_min_m] + [r.bounds()[2] for r in movers]) - (nl + 1) * d0
+    bz1 = max([dom.z_max_m] + [r.bounds()[3] for r in movers]) + (nl + 1) * d0
     ix = np.arange(np.floor(bx0 / d0), np.ceil(bx1 / d0))
     iz = np.arange(np.floor(bz0 / d0), np.ceil(bz1 / d0))
     gx, gz = np.meshgrid((ix + 0.5) * d0, (iz + 0.5) * d0, indexing="xy")
@@ -268,6 +284,18 @@ def build_particles(opt: NearField) -> Particles:
     tol = 1e-9 * d0
     in_wall = _inside(pts, solids, tol) if solids else np.zeros(len(pts), bool)
     in_paddle = _inside(pts, paddle, tol) if paddle else np.zeros(len(pts), bool)
+    if paddle:
+        # a paddle thinner than the wall thickness nl d0 is padded behind with dummy columns (the depth rule below
+        # makes them dummies): its last surface-wall column lacked neighbours behind it, its n* fell below beta n0,
+        # the PPE took it for free surface (p = 0), and a 4-column paddle's face read 0.94 of a fixed wall's
+        # pressure (0.997 at 5 columns; 2026-12-25 review). Only where no wall or water is.
+        px0 = min(r.bounds()[0] for r in paddle)
+        px1 = max(r.bounds()[1] for r in paddle)
+        pz0 = min(r.bounds()[2] for r in paddle)
+        pz1 = max(r.bounds()[3] for r in paddle)
+        pad = ((pts[:, 0] >= px1 - nl * d0 - tol) & (pts[:, 0] < px0 - tol) & (pts[:, 1] >= pz0 - tol)
+               & (pts[:, 1] <= pz1 + tol) & ~in_wall & ~_inside(pts, list(opt.fluid_regions), tol))
+        in_paddle |= pad
     # inflow ducts: the block (first nl columns behind the opening) and the empty rest of the duct
     in_duct = np.zeros(len(pts), bool)
     block_code = np.full(len(pts), -1, np.int64)

@@ -66,6 +66,12 @@ class Region(_Strict):
                 raise ValueError("box_m must be [x_min, x_max, z_min, z_max] with x_max > x_min and z_max > z_min")
         if self.polygon_m is not None and len(self.polygon_m) < 3:
             raise ValueError("polygon_m needs at least 3 vertices")
+        if self.polygon_m is not None:
+            x0, x1, z0, z1 = self.bounds()
+            xs, zs = [p[0] for p in self.polygon_m], [p[1] for p in self.polygon_m]
+            area = 0.5 * abs(sum(xs[i] * zs[i - 1] - xs[i - 1] * zs[i] for i in range(len(xs))))
+            if not area > 1e-9 * max(x1 - x0, z1 - z0) ** 2:  # collinear: it filled a line of lattice points
+                raise ValueError("polygon_m encloses no area (its vertices are collinear)")
         return self
 
     def vertices(self) -> list[Point]:
@@ -519,11 +525,25 @@ class NearField(_Strict):
                 raise ValueError(f"probes[{k}]: a paddle probe needs a wavemaker")
             for attr, lo, hi in (("x_m", d.x_min_m, d.x_max_m), ("z_m", d.z_min_m, d.z_max_m),
                                  ("z_min_m", d.z_min_m, d.z_max_m), ("z_max_m", d.z_min_m, d.z_max_m),
-                                 ("about_z_m", d.z_min_m, d.z_max_m)):
+                                 ("about_z_m", d.z_min_m, d.z_max_m), ("crest_z_m", -np.inf, d.z_max_m)):
                 v = getattr(p, attr, None)
                 if v is not None and not lo <= v <= hi:
+                    if lo == -np.inf:  # a crest line below the domain counts every particle past x_m
+                        raise ValueError(f"probes[{k}].{attr} = {v} must not be above the domain's top "
+                                         f"(z_max_m = {hi} m): nothing would pass it")
                     raise ValueError(f"probes[{k}].{attr} = {v} must be inside the domain ({lo} … {hi} m)")
         wm = self.wavemaker
+        if wm is not None and wm.region.box_m is None:
+            # the paddle is classed from its face x_max (water at +x) and pushed as a block: a slanted face's lower
+            # part became dummies the water saw no pressure from
+            raise ValueError("wavemaker.region: the paddle must be a box (box_m), its face at x_max")
+        if wm is not None and self.walls:
+            from .geometry import paddle_wall_overlap
+
+            hit = paddle_wall_overlap(self)
+            if hit is not None:
+                raise ValueError(f"wavemaker.region shares lattice points with walls[{hit}]: the paddle would carry "
+                                 f"that wall's particles away; end the box at the wall's face")
         if wm is not None:
             x0, face, _, _ = wm.region.bounds()
             lo, hi = x0 - wm.max_back_m, face + wm.max_forward_m

@@ -232,8 +232,7 @@ def test_layers_and_depth_helpers():
 def test_the_depth_at_the_paddle_is_the_waters_not_the_fluid_boxs():
     """A bed raised under an unchanged fluid box: the water in front of the paddle is 0.2 m deep, the far field's
     section 0.3 m; the bounding box's bottom read 0.3 m and the nest passed its depth check."""
-    walls = scene_dict()["near_field"]["walls"]
-    walls[0] = dict(box_m=[-0.3, 2.1, -0.1, 0.1])
+    walls = scene_dict()["near_field"]["walls"] + [dict(box_m=[0.0, 2.0, 0.0, 0.1])]
     scene = make_scene(near__walls=walls)
     assert near_field_depth_at_paddle(scene.near_field) == pytest.approx(0.2)
     with pytest.raises(ValueError, match="near-field depth at the paddle 0.2 m differs from the far-field depth"):

@@ -87,5 +87,6 @@ def test_model_assembles_guard_with_wavemaker_and_wall_guard(wavemaker, wall_gua
     assert ("paddle_guard_hits" in ds.attrs) is expected
     if expected:
         face, back, v, z0 = m.wavemaker.guard_rows()
-        assert z0 == pytest.approx(0.01) and np.allclose(face, -0.01) and np.allclose(back, -0.07)
+        # the 4-column paddle is padded behind to the wall thickness, 7 columns (mps/geometry.py)
+        assert z0 == pytest.approx(0.01) and np.allclose(face, -0.01) and np.allclose(back, -0.13)
         assert np.all(v == 0.0)

@@ -189,6 +189,32 @@ def test_paddle_is_surface_wall_on_its_water_side_only():
     assert np.all(P.kind[pad][depth > re] == DUMMY) and np.any(depth > re)
 
 
+def test_a_thin_paddle_is_padded_to_the_wall_thickness():
+    """A 4-column paddle (every shipped case's) is padded behind with dummy columns to the wall thickness: its third
+    surface-wall column had lacked neighbours behind it, fell below beta n0, was taken for free surface (p = 0), and
+    the face read 0.94 of a fixed wall's pressure in still water (0.997 padded; the 2026-12-25 review)."""
+    from mps.geometry import build_particles, wall_layers
+    from mps.kernels.kinds import DUMMY, WALL
+
+    d0 = 0.02
+    opt = NearField.model_validate(dict(
+        duration_s=0.1, particle_spacing_m=d0,
+        domain=dict(x_min_m=-0.3, x_max_m=0.6, z_min_m=0.0, z_max_m=0.5),
+        fluid_regions=[dict(box_m=[0.0, 0.6, 0.0, 0.3])],
+        walls=[dict(box_m=[0.6, 0.8, -0.2, 0.5]), dict(box_m=[-0.5, 0.8, -0.2, 0.0])],
+        wavemaker=dict(region=dict(box_m=[-4 * d0, 0.0, 0.0, 0.5]), still_water_level_m=0.3, max_back_m=0.1,
+                       max_forward_m=0.1)))
+    P = build_particles(opt)
+    pad = P.moving == 1
+    cols = np.unique(np.round(P.x[pad] / d0 - 0.5).astype(int))
+    nl = wall_layers(opt.numerics.re_density, opt.numerics.re_laplacian)
+    assert list(cols) == list(range(-nl, 0))  # 7 columns behind the face at x = 0
+    depth = -P.x[pad] + 0.5 * d0  # to the first water column
+    assert np.all(P.kind[pad][depth < opt.numerics.re_density * d0] == WALL)
+    assert np.all(P.kind[pad][depth > opt.numerics.re_density * d0] == DUMMY)
+    assert np.count_nonzero((P.kind == 0) & (P.x < 0)) == 0  # no water behind it
+
+
 def test_paddle_found_again_after_the_array_shrinks(tmp_path):
     """The wavemaker caches its particles' positions; when removals shorten the arrays below a cached index (the
     paddle's dummies are stored last), it finds them again by id."""
