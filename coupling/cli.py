@@ -100,9 +100,10 @@ def cmd_schema(args: argparse.Namespace) -> int:
 
 def _scene_notes(scene) -> list[str]:
     """The far field's expected numerical damping (:func:`_far_field_notes`), the near field's box faces off the
-    particle lattice (mps.geometry.lattice_notes) and a paddle room longer than the flat bed in front of the paddle
+    particle lattice (mps.geometry.lattice_notes), a wall at the domain's edge too thin for the kernel
+    (mps.geometry.thin_wall_problem) and a paddle room longer than the flat bed in front of the paddle
     (mps.wavemaker.scene_flat_room), for validate and run."""
-    from mps.geometry import lattice_notes
+    from mps.geometry import lattice_notes, thin_wall_problem
     from mps.options import NearField
     from mps.wavemaker import scene_flat_room
 
@@ -111,6 +112,9 @@ def _scene_notes(scene) -> list[str]:
     if not isinstance(nf, NearField):
         return notes
     notes += lattice_notes(nf)
+    thin = thin_wall_problem(nf)
+    if thin is not None:
+        notes.append(f"near_field.{thin}")
     if nf.wavemaker is not None:
         flat = scene_flat_room(nf)
         if nf.wavemaker.max_forward_m > flat:

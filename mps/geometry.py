@@ -149,6 +149,64 @@ def _lattice_box(region, d0: float, tol: float) -> tuple[int, int, int, int]:
             int(np.ceil((z0 - tol) / d0 - 0.5)), int(np.floor((z1 + tol) / d0 - 0.5)))
 
 
+def thin_wall_problem(opt: NearField, P: Particles | None = None) -> str | None:
+    """``"walls[j] ... : <problem>"`` when a fixed wall next to the water is thinner than the kernel needs at a domain
+    edge (None otherwise; ``validate`` and ``run`` print it as a note, coupling.cli._scene_notes: the small tanks of
+    the tests and regression answers have such walls and run): a surface-wall particle within r_e of a fluid particle whose r_e neighbourhood misses, at
+    lattice points outside the domain that hold no particle (and lie in no duct), more than (1 - beta) n0 of weight
+    (eq 15). Such a wall particle's n* falls below beta n0, the PPE takes it for free surface (p = 0), and the water
+    leaks through the wall (a 1-row floor under 0.2 m of water let particles out in 0.06 s; a 4-row floor's third
+    row read 0.918 n0). Air in the domain is no such point: it is a free surface's proper deficit. A 5-row wall
+    misses ~0.002 n0 and passes."""
+    from scipy.spatial import cKDTree
+
+    d0 = opt.particle_spacing_m
+    P = build_particles(opt) if P is None else P
+    fluid = P.kind == FLUID
+    walls = np.flatnonzero((P.kind == WALL) & (P.moving == 0))
+    if not fluid.any() or walls.size == 0:
+        return None
+    re = opt.numerics.re_density
+    near = cKDTree(np.column_stack([P.x[fluid], P.z[fluid]])).query(
+        np.column_stack([P.x[walls], P.z[walls]]), distance_upper_bound=re * d0 * (1 + 1e-9))[0]
+    walls = walls[np.isfinite(near)]
+    if walls.size == 0:
+        return None
+    ii = np.round(P.x / d0 - 0.5).astype(np.int64)
+    kk = np.round(P.z / d0 - 0.5).astype(np.int64)
+    span = int(np.ceil(kk.max() - kk.min() + 2 * re + 4))
+    code = set(((ii - ii.min() + 8) * (span + 16) + (kk - kk.min() + 8)).tolist())
+    r = int(np.floor(re))
+    offs = [(a, b) for a in range(-r, r + 1) for b in range(-r, r + 1) if 0 < a * a + b * b <= re * re]
+    weight = {o: re / np.hypot(*o) - 1.0 for o in offs}  # eq 15 in units of d0
+    allowed = (1.0 - opt.pressure.surface_beta) * sum(weight.values())
+    dom, tol = opt.domain, 1e-9 * d0
+    ducts = [f.region for f in opt.inflows]
+    for w in walls:
+        missing = 0.0
+        for a, b in offs:
+            i, k = ii[w] + a, kk[w] + b
+            if ((i - ii.min() + 8) * (span + 16) + (k - kk.min() + 8)) in code:
+                continue
+            x, z = (i + 0.5) * d0, (k + 0.5) * d0
+            if dom.x_min_m - tol < x < dom.x_max_m + tol and dom.z_min_m - tol < z < dom.z_max_m + tol:
+                continue  # open space in the domain (air, water): a free surface's deficit
+            if ducts and _inside(np.array([[x, z]]), ducts, tol).any():
+                continue
+            missing += weight[(a, b)]
+        if missing > allowed:
+            p = np.array([[P.x[w], P.z[w]]])
+            j = next((j for j, reg in enumerate(opt.walls) if _inside(p, [reg], tol).any()), None)
+            nl = wall_layers(opt.numerics.re_density, opt.numerics.re_laplacian)
+            which = f"walls[{j}]" if j is not None else "a wall"
+            n0 = allowed / (1.0 - opt.pressure.surface_beta)
+            return (f"{which} is too thin at x = {P.x[w]:.6g} m, z = {P.z[w]:.6g} m: its particle there, next to the "
+                    f"water, misses {missing / n0:.3f} n0 of its number density at lattice points outside the domain "
+                    f"(more than 1 - surface_beta), so the PPE takes it for free surface (p = 0) and the water may "
+                    f"leak through; give the walls at the domain's edges {nl} rows ({nl * d0:.4g} m)")
+    return None
+
+
 def paddle_wall_overlap(opt: NearField) -> int | None:
     """The index of the first wall that holds lattice points of the (box) paddle region, or None."""
     d0 = opt.particle_spacing_m

@@ -59,3 +59,28 @@ def test_a_wide_wall_box_does_not_widen_the_lattice():
     wide = build_particles(NearField.model_validate(_scene(walls__1=dict(box_m=[-100.0, 100.0, -100.0, 0.0]))))
     assert wide.n == small.n
     np.testing.assert_array_equal(np.sort(wide.x * 1e6 + wide.z), np.sort(small.x * 1e6 + small.z))
+
+
+@pytest.mark.parametrize("rows, flagged", [(1, True), (4, True), (5, False), (7, False)])
+def test_a_wall_too_thin_at_the_domain_edge_is_noted(rows, flagged, tmp_path, capsys):
+    """A floor of 1-4 rows under the water: its surface row's number density misses more than 1 - beta of n0 at
+    lattice points outside the domain (4 rows: the third row 0.918 n0), the PPE takes it for free surface, and a
+    1-row floor let the water out in 0.06 s. validate notes it (the tests' small tanks have such walls and run)."""
+    from coupling.cli import main
+    from mps.geometry import thin_wall_problem
+
+    t = rows * 0.02
+    d = dict(duration_s=0.3, particle_spacing_m=0.02, domain=dict(x_min_m=0, x_max_m=0.4, z_min_m=0, z_max_m=0.4),
+             fluid_regions=[dict(box_m=[0, 0.4, 0, 0.2])],
+             walls=[dict(box_m=[-0.2, 0, -t, 0.4]), dict(box_m=[0.4, 0.6, -t, 0.4]), dict(box_m=[-0.2, 0.6, -t, 0])])
+    problem = thin_wall_problem(NearField.model_validate(d))
+    assert (problem is not None) is flagged
+    if rows == 4:
+        assert problem.startswith("walls[2] is too thin at x = 0.01 m, z = -0.05 m: its particle there, next to the "
+                                  "water, misses 0.082 n0")
+    import yaml
+
+    p = tmp_path / "s.yaml"
+    p.write_text(yaml.safe_dump({"name": "t", "near_field": d}))
+    assert main(["validate", str(p)]) == 0
+    assert ("note: near_field.walls[" in capsys.readouterr().out) is flagged
