@@ -407,9 +407,8 @@ _NUMBERS = (int, float)
 
 
 def _is_container(tp: Any) -> bool:
-    """A model, or a list / tuple / set / mapping type (bare or parametrised)."""
-    origin = get_origin(tp) or tp
-    return _is_model(tp) or (isinstance(origin, type) and issubclass(origin, (list, tuple, set, frozenset, dict)))
+    """A model, or a sequence / set / mapping type (bare or parametrised; the types :func:`_children` walks into)."""
+    return _is_model(tp) or (get_origin(tp) or tp) in _SEQUENCES + _MAPPINGS
 
 
 def _boolean_for_number(data: Any, cands: list[Any], parts: list[Any]) -> str | None:

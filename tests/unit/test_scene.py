@@ -223,6 +223,13 @@ def test_suggestions_through_dicts_and_smart_unions(tmp_path):
 TANK = (REPO / "cases" / "hydrostatic_tank.yaml").read_text(encoding="utf-8")
 
 
+def _assert_tank_edit_refused(tmp_path, old, new, expected):
+    """The hydrostatic case with ``old`` replaced by ``new`` is refused with the one line ``expected``."""
+    assert old in TANK
+    p = _write(tmp_path, TANK.replace(old, new, 1))
+    assert _error(p, None) == f"{p}: {expected}"
+
+
 @pytest.mark.parametrize("old, new, expected", [
     ("duration_s: 2.0", "duration_s: .inf", "near_field.duration_s: must be a finite number (got inf)"),
     ("still_water_level_m: 0.5", "still_water_level_m: .nan",
@@ -240,9 +247,7 @@ TANK = (REPO / "cases" / "hydrostatic_tank.yaml").read_text(encoding="utf-8")
      "near_field.inflows[0].flow_rate_m2_s[1][0]: must be a finite number (got inf)"),
 ])
 def test_infinite_and_nan_numbers_are_refused(tmp_path, old, new, expected):
-    assert old in TANK
-    p = _write(tmp_path, TANK.replace(old, new, 1))
-    assert _error(p, None) == f"{p}: {expected}"
+    _assert_tank_edit_refused(tmp_path, old, new, expected)
 
 
 @pytest.mark.parametrize("old, new, expected", [
@@ -256,9 +261,7 @@ def test_infinite_and_nan_numbers_are_refused(tmp_path, old, new, expected):
 def test_yaml_1_1_booleans_are_no_numbers(tmp_path, old, new, expected):
     """YAML 1.2 booleans: yes / no / on / off load as strings (PyYAML's YAML 1.1 made them True / False, which
     a number field took as 1 / 0), so a number field refuses them by name."""
-    assert old in TANK
-    p = _write(tmp_path, TANK.replace(old, new, 1))
-    assert _error(p, None) == f"{p}: {expected}"
+    _assert_tank_edit_refused(tmp_path, old, new, expected)
 
 
 @pytest.mark.parametrize("old, new, expected", [
@@ -275,9 +278,7 @@ def test_yaml_1_1_booleans_are_no_numbers(tmp_path, old, new, expected):
 def test_booleans_are_no_numbers(tmp_path, old, new, expected):
     """pydantic's lax mode reads a YAML true as 1.0 (``duration_s: true`` ran a 1 s simulation); a key whose
     every type is a number refuses a boolean by name."""
-    assert old in TANK
-    p = _write(tmp_path, TANK.replace(old, new, 1))
-    assert _error(p, None) == f"{p}: {expected}"
+    _assert_tank_edit_refused(tmp_path, old, new, expected)
 
 
 def test_real_booleans_and_ints_for_floats_still_load(tmp_path):
