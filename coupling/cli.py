@@ -103,7 +103,7 @@ def _scene_notes(scene) -> list[str]:
     particle lattice (mps.geometry.lattice_notes), a wall at the domain's edge too thin for the kernel
     (mps.geometry.thin_wall_problem) and a paddle room longer than the flat bed in front of the paddle
     (mps.wavemaker.scene_flat_room), for validate and run."""
-    from mps.geometry import lattice_notes, thin_wall_problem
+    from mps.geometry import build_particles, lattice_notes, thin_wall_problem
     from mps.options import NearField
     from mps.wavemaker import scene_flat_room
 
@@ -112,11 +112,12 @@ def _scene_notes(scene) -> list[str]:
     if not isinstance(nf, NearField):
         return notes
     notes += lattice_notes(nf)
-    thin = thin_wall_problem(nf)
+    P = build_particles(nf)  # once, for the two checks below
+    thin = thin_wall_problem(nf, P)
     if thin is not None:
         notes.append(f"near_field.{thin}")
     if nf.wavemaker is not None:
-        flat = scene_flat_room(nf)
+        flat = scene_flat_room(nf, P)
         if nf.wavemaker.max_forward_m > flat:
             notes.append(f"near_field.wavemaker.max_forward_m = {nf.wavemaker.max_forward_m:g} m is more than the "
                          f"flat bed in front of the paddle ({flat:.4g} m): the paddle goes no further forward (a "

@@ -149,6 +149,12 @@ def _lattice_box(region, d0: float, tol: float) -> tuple[int, int, int, int]:
             int(np.ceil((z0 - tol) / d0 - 0.5)), int(np.floor((z1 + tol) / d0 - 0.5)))
 
 
+def _lattice_points(ii, kk, d0: float) -> np.ndarray:
+    """(n, 2) coordinates of the lattice points ((i + 1/2) d0, (k + 1/2) d0) for every i in ``ii`` and k in ``kk``."""
+    gi, gk = np.meshgrid(np.asarray(ii, float), np.asarray(kk, float), indexing="ij")
+    return np.column_stack([(gi.ravel() + 0.5) * d0, (gk.ravel() + 0.5) * d0])
+
+
 def thin_wall_problem(opt: NearField, P: Particles | None = None) -> str | None:
     """``"walls[j] ... : <problem>"`` when a fixed wall next to the water is thinner than the kernel needs at a domain
     edge (None otherwise; ``validate`` and ``run`` print it as a note, coupling.cli._scene_notes: the small tanks of
@@ -172,39 +178,43 @@ def thin_wall_problem(opt: NearField, P: Particles | None = None) -> str | None:
     walls = walls[np.isfinite(near)]
     if walls.size == 0:
         return None
+    r = int(np.floor(re))
+    # lattice indices, shifted so that every neighbour of a particle lies inside the occupancy grid
     ii = np.round(P.x / d0 - 0.5).astype(np.int64)
     kk = np.round(P.z / d0 - 0.5).astype(np.int64)
-    span = int(np.ceil(kk.max() - kk.min() + 2 * re + 4))
-    code = set(((ii - ii.min() + 8) * (span + 16) + (kk - kk.min() + 8)).tolist())
-    r = int(np.floor(re))
-    offs = [(a, b) for a in range(-r, r + 1) for b in range(-r, r + 1) if 0 < a * a + b * b <= re * re]
-    weight = {o: re / np.hypot(*o) - 1.0 for o in offs}  # eq 15 in units of d0
-    allowed = (1.0 - opt.pressure.surface_beta) * sum(weight.values())
+    i_lo, k_lo = ii.min() - r, kk.min() - r
+    occupied = np.zeros((ii.max() - i_lo + r + 1, kk.max() - k_lo + r + 1), bool)
+    occupied[ii - i_lo, kk - k_lo] = True
     dom, tol = opt.domain, 1e-9 * d0
     ducts = [f.region for f in opt.inflows]
-    for w in walls:
-        missing = 0.0
-        for a, b in offs:
-            i, k = ii[w] + a, kk[w] + b
-            if ((i - ii.min() + 8) * (span + 16) + (k - kk.min() + 8)) in code:
+    n0 = 0.0
+    missing = np.zeros(walls.size)
+    for a in range(-r, r + 1):
+        for b in range(-r, r + 1):
+            if not 0 < a * a + b * b <= re * re:
                 continue
+            w = re / np.hypot(a, b) - 1.0  # eq 15, distances in d0
+            n0 += w
+            i, k = ii[walls] + a, kk[walls] + b
             x, z = (i + 0.5) * d0, (k + 0.5) * d0
-            if dom.x_min_m - tol < x < dom.x_max_m + tol and dom.z_min_m - tol < z < dom.z_max_m + tol:
-                continue  # open space in the domain (air, water): a free surface's deficit
-            if ducts and _inside(np.array([[x, z]]), ducts, tol).any():
-                continue
-            missing += weight[(a, b)]
-        if missing > allowed:
-            p = np.array([[P.x[w], P.z[w]]])
-            j = next((j for j, reg in enumerate(opt.walls) if _inside(p, [reg], tol).any()), None)
-            nl = wall_layers(opt.numerics.re_density, opt.numerics.re_laplacian)
-            which = f"walls[{j}]" if j is not None else "a wall"
-            n0 = allowed / (1.0 - opt.pressure.surface_beta)
-            return (f"{which} is too thin at x = {P.x[w]:.6g} m, z = {P.z[w]:.6g} m: its particle there, next to the "
-                    f"water, misses {missing / n0:.3f} n0 of its number density at lattice points outside the domain "
-                    f"(more than 1 - surface_beta), so the PPE takes it for free surface (p = 0) and the water may "
-                    f"leak through; give the walls at the domain's edges {nl} rows ({nl * d0:.4g} m)")
-    return None
+            # empty, and outside the domain (open space in it, air or water, is a free surface's deficit)
+            gap = ~occupied[i - i_lo, k - k_lo] & ~((dom.x_min_m - tol < x) & (x < dom.x_max_m + tol)
+                                                    & (dom.z_min_m - tol < z) & (z < dom.z_max_m + tol))
+            if ducts and gap.any():
+                gap &= ~_inside(np.column_stack([x, z]), ducts, tol)
+            missing += w * gap
+    thin = np.flatnonzero(missing > (1.0 - opt.pressure.surface_beta) * n0)
+    if thin.size == 0:
+        return None
+    w, lost = walls[thin[0]], missing[thin[0]]
+    p = np.array([[P.x[w], P.z[w]]])
+    j = next((j for j, reg in enumerate(opt.walls) if _inside(p, [reg], tol).any()), None)
+    nl = wall_layers(opt.numerics.re_density, opt.numerics.re_laplacian)
+    which = f"walls[{j}]" if j is not None else "a wall"
+    return (f"{which} is too thin at x = {P.x[w]:.6g} m, z = {P.z[w]:.6g} m: its particle there, next to the "
+            f"water, misses {lost / n0:.3f} n0 of its number density at lattice points outside the domain "
+            f"(more than 1 - surface_beta), so the PPE takes it for free surface (p = 0) and the water may "
+            f"leak through; give the walls at the domain's edges {nl} rows ({nl * d0:.4g} m)")
 
 
 def paddle_wall_overlap(opt: NearField) -> int | None:
@@ -214,8 +224,7 @@ def paddle_wall_overlap(opt: NearField) -> int | None:
     i0, i1, k0, k1 = _lattice_box(opt.wavemaker.region, d0, tol)
     if i1 < i0 or k1 < k0:
         return None
-    gi, gk = np.meshgrid(np.arange(i0, i1 + 1, dtype=float), np.arange(k0, k1 + 1, dtype=float), indexing="ij")
-    pts = np.column_stack([(gi.ravel() + 0.5) * d0, (gk.ravel() + 0.5) * d0])
+    pts = _lattice_points(range(i0, i1 + 1), range(k0, k1 + 1), d0)
     for j, w in enumerate(opt.walls):
         if _inside(pts, [w], tol).any():
             return j
@@ -245,8 +254,7 @@ def inflow_layout_problem(opt: NearField) -> str | None:
     boxes = [_lattice_box(f.region, d0, tol) for f in opt.inflows]
 
     def points(ii, kk):
-        gi, gk = np.meshgrid(np.asarray(ii, float), np.asarray(kk, float), indexing="ij")
-        return np.column_stack([(gi.ravel() + 0.5) * d0, (gk.ravel() + 0.5) * d0])
+        return _lattice_points(ii, kk, d0)
 
     def in_box(p, b):
         i, k = np.floor(p[:, 0] / d0 + 1e-6).astype(np.int64), np.floor(p[:, 1] / d0 + 1e-6).astype(np.int64)

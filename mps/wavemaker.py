@@ -270,16 +270,23 @@ def _flat_room(P, idx, d0: float) -> float:
     return float(P.x[fixed].min() - face - d0) if fixed.any() else np.inf
 
 
+def _paddle_at_rest(opt, P=None):
+    """(P, idx): a scene's initial particles (built unless given) and the paddle's among them; ValueError
+    ``NO_PADDLE`` when it has none."""
+    from .geometry import build_particles
+
+    P = build_particles(opt) if P is None else P
+    idx = np.flatnonzero(P.moving == 1)
+    if idx.size == 0:
+        raise ValueError(NO_PADDLE)
+    return P, idx
+
+
 def scene_depth_at_paddle(opt) -> float:
     """Still-water depth [m] of a near-field scene just in front of its paddle, from the water the scene builds:
     SWL minus the bottom of the fluid particles within one spacing of the paddle's face at rest (a bed raised under
     a fluid box is seen; the box's own bottom would not show it).  ValueError when no water stands there."""
-    from .geometry import build_particles
-
-    P = build_particles(opt)
-    idx = np.flatnonzero(P.moving == 1)
-    if idx.size == 0:
-        raise ValueError(NO_PADDLE)
+    P, idx = _paddle_at_rest(opt)
     d0 = opt.particle_spacing_m
     face = float(P.x[idx].max())
     sel = (P.kind == FLUID) & (P.x > face) & (P.x < face + 1.5 * d0)
@@ -288,17 +295,12 @@ def scene_depth_at_paddle(opt) -> float:
     return float(opt.wavemaker.still_water_level_m - (P.z[sel].min() - 0.5 * d0))
 
 
-def scene_flat_room(opt) -> float:
-    """:func:`_flat_room` of a near-field scene's paddle at rest (from the initial particles; inf without a
-    wavemaker), for the coupler's check of the stroke before any run."""
-    from .geometry import build_particles
-
+def scene_flat_room(opt, P=None) -> float:
+    """:func:`_flat_room` of a near-field scene's paddle at rest (from the initial particles ``P``, built unless
+    given; inf without a wavemaker), for the coupler's check of the stroke before any run."""
     if opt.wavemaker is None:
         return np.inf
-    P = build_particles(opt)
-    idx = np.flatnonzero(P.moving == 1)
-    if idx.size == 0:
-        raise ValueError(NO_PADDLE)
+    P, idx = _paddle_at_rest(opt, P)
     return _flat_room(P, idx, opt.particle_spacing_m)
 
 
