@@ -182,6 +182,61 @@ def _save_checkpoint(out_dir: Path, scene_json: str, label: str, model: Any, sta
         return False
 
 
+#: wall seconds between the progress lines written when stderr is not a terminal (a log file, a batch job)
+LOG_PROGRESS_INTERVAL_S = 30.0
+
+
+class _LogProgress:
+    """The progress bar's stand-in when stderr is not a terminal: tqdm redraws its one line with carriage
+    returns, which a log file keeps as one ever-growing line, so here a plain line (simulated time, share done,
+    elapsed, ETA, the last figures) is printed every ``LOG_PROGRESS_INTERVAL_S`` of wall time and at the end."""
+
+    def __init__(self, total: float, desc: str, file=None, interval_s: float | None = None):
+        self.total, self.desc, self.file = float(total), desc, file
+        self.interval_s = float(LOG_PROGRESS_INTERVAL_S if interval_s is None else interval_s)
+        self.n, self.postfix = 0.0, ""
+        self.start = self.last = _time.perf_counter()
+
+    def update(self, dn: float) -> None:
+        self.n += dn
+        if _time.perf_counter() - self.last >= self.interval_s:
+            self._line()
+
+    def set_postfix_str(self, s: str, refresh: bool = True) -> None:
+        self.postfix = s
+
+    def _line(self) -> None:
+        now = _time.perf_counter()
+        self.last = now
+        elapsed = now - self.start
+        share = self.n / self.total if self.total > 0 else 1.0
+        eta = elapsed * (1.0 - share) / share if share > 0 else math.inf
+        eta_s = tqdm.format_interval(eta) if math.isfinite(eta) else "?"
+        print(f"{self.desc}: {self.n:.4g}/{self.total:.4g} s ({100.0 * share:.0f} %), elapsed "
+              f"{tqdm.format_interval(elapsed)}, ETA {eta_s}" + (f", {self.postfix}" if self.postfix else ""),
+              file=self.file or sys.stderr, flush=True)
+
+    def close(self) -> None:
+        self._line()
+
+
+def _progress(total: float, desc: str, progress: bool):
+    """tqdm's bar on a terminal; plain lines every LOG_PROGRESS_INTERVAL_S when stderr is a file or a pipe;
+    a disabled tqdm (nothing printed) when ``progress`` is False."""
+    if progress and not _isatty(sys.stderr):
+        return _LogProgress(total, desc)
+    return tqdm(total=total, unit="s", desc=desc, disable=not progress, dynamic_ncols=True, leave=True,
+                bar_format="{desc}: {percentage:3.0f}%|{bar}| {n:.4g}/{total:.4g} s "
+                           "[{elapsed}<{remaining}{postfix}]")
+
+
+def _isatty(stream) -> bool:
+    try:
+        return bool(stream.isatty())
+    except (AttributeError, ValueError):  # no isatty, or a closed stream
+        return False
+
+
 def run_model(model: Any, out_dir: str | Path, scene_json: str, progress: bool = True, label: str = "",
               *, output: Any = None, resume: dict | None = None) -> dict:
     """Run ``model`` to ``model.t_end`` and write its results into ``out_dir``.
@@ -236,10 +291,7 @@ def run_model(model: Any, out_dir: str | Path, scene_json: str, progress: bool =
     def whole_run_cost(wall_now: float) -> dict:
         return cost_attrs(model, model.step_count - steps_first, wall_before + wall_now, float(model.t) - t_first)
 
-    bar = tqdm(total=max(t_end - t0, 0.0), unit="s", desc=label or "run", disable=not progress,
-               dynamic_ncols=True, leave=True,
-               bar_format="{desc}: {percentage:3.0f}%|{bar}| {n:.4g}/{total:.4g} s "
-                          "[{elapsed}<{remaining}{postfix}]")
+    bar = _progress(max(t_end - t0, 0.0), label or "run", progress)
     wall0 = _time.perf_counter()
     last_post, last_steps = wall0, steps0
     last_ckpt = wall0

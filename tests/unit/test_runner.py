@@ -97,10 +97,32 @@ def test_is_diverged_matches_solver_errors_by_name(diverged_cls):
     assert not is_diverged(RuntimeError("x")) and not is_diverged(ValueError("x"))
 
 
-def test_progress_bar_runs(tmp_path, fake_model_cls, capsys):
+def test_progress_bar_runs_on_a_terminal(tmp_path, fake_model_cls, capsys, monkeypatch):
+    import coupling.runner as runner
+
+    monkeypatch.setattr(runner, "_isatty", lambda stream: True)
     run_model(fake_model_cls(t_end=0.02), tmp_path, SCENE, progress=True, label="fake")
     err = capsys.readouterr().err
-    assert "fake:" in err and "/0.02 s" in err
+    assert "fake:" in err and "/0.02 s" in err and "|" in err  # tqdm's bar
+
+
+def test_progress_in_a_log_is_plain_lines(tmp_path, fake_model_cls, capsys, monkeypatch):
+    """stderr redirected to a file: no carriage returns (tqdm's redraws made one ever-growing line of a batch
+    job's log), one line per interval with the simulated time, the share done and an ETA, and one at the end."""
+    import coupling.runner as runner
+
+    monkeypatch.setattr(runner, "LOG_PROGRESS_INTERVAL_S", 0.0)
+    run_model(fake_model_cls(t_end=0.05, dt=0.01), tmp_path, SCENE, progress=True, label="fake")
+    err = capsys.readouterr().err
+    assert "\r" not in err
+    lines = [ln for ln in err.splitlines() if ln.startswith("fake: ")]
+    assert len(lines) >= 5  # five steps at a zero interval, plus the closing line
+    assert lines[-1].startswith("fake: 0.05/0.05 s (100 %)") and "ETA" in lines[-1] and "steps/s (mean)" in lines[-1]
+
+
+def test_quiet_prints_no_progress(tmp_path, fake_model_cls, capsys):
+    run_model(fake_model_cls(t_end=0.02), tmp_path, SCENE, progress=False, label="fake")
+    assert "fake:" not in capsys.readouterr().err
 
 
 def test_sigint_finishes_the_step_then_writes_outputs_and_reraises(tmp_path, fake_model_cls):
