@@ -375,8 +375,9 @@ def run_model(model: Any, out_dir: str | Path, scene_json: str, progress: bool =
         # a finished or diverged run needs no checkpoint (a diverged one would only resume into the divergence)
         _ckpt.remove(out_dir)
     if diverged:
+        # the model's message names the failing step's time; the run's own time is that of the last good state
         print(f"{label or 'run'}: diverged at t={model.t:.6g} s after {model.step_count} steps: {diverged} "
-              f"(outputs up to the last good state are in {out_dir})", file=sys.stderr)
+              f"(outputs up to the last good state, t={model.t:.6g} s, are in {out_dir})", file=sys.stderr)
     return {
         "steps": int(model.step_count) - steps0,
         "wall_s": wall,

@@ -61,6 +61,8 @@ def test_divergence_keeps_last_good_state(tmp_path, fake_model_cls, capsys):
     assert summary["steps"] == 7
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and err[0].startswith("near field: diverged at t=0.07 s after 7 steps")
+    # the model's message has the failing step's time (0.08): the line says which time the kept outputs are at
+    assert "t=0.0800 s" in err[0] and "last good state, t=0.07 s," in err[0]
     # regular snapshots at 0, 0.03, 0.06 stay; one more of the last good state (t = 0.07)
     assert _snapshot_times(tmp_path) == pytest.approx([0.0, 0.03, 0.06, 0.07])
     with xr.open_dataset(sorted((tmp_path / "snapshots").glob("*.nc"))[-1]) as ds:
