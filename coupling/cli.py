@@ -153,7 +153,33 @@ def _far_field_notes(far) -> list[str]:
                 notes.append(f"far_field: no sponge at the {side} wall (x = {x_end:g} m, in water): the source's waves "
                              f"that reach it come back to the source and beyond (sponges.{side}; a walkthrough's "
                              f"source beside such a wall made +70 % of its height)")
-    return notes + _damping_notes(far)
+    return notes + _source_nonlinearity_notes(far) + _damping_notes(far)
+
+
+#: validate notes a regular far-field source above this Ursell number H L^2 / h^3 (L: linear wavelength at the
+#: source's depth h): the height then beats along the flume by more than ~5 % (benchmarks/bous_source_nonlinearity.py)
+SOURCE_URSELL_NOTE = 10.0
+
+
+def _source_nonlinearity_notes(far) -> list[str]:
+    """A regular source whose wave is too nonlinear for the linear (sinusoidal) source: it sends a free second
+    harmonic beside the wave's bound one, and the height beats along the flume (measured on a flat bed, h = 0.5 m,
+    T = 2 s, 2-20 m from the source: Ursell 10.5 -> 0.96-1.11 of the target, 13.2 -> 0.97-1.16, 19.7 -> 0.96-1.34,
+    26.3 -> 1.02-1.57; 5.3 -> 0.99-1.03)."""
+    from coupling.formulas import wavelength
+
+    w = far.wavemaker
+    if getattr(w, "type", None) != "regular":
+        return []
+    h = float(far.depth_at(w.x_m))
+    L = float(wavelength(w.period_s, h, far.gravity_m_s2))
+    ursell = w.height_m * L ** 2 / h ** 3
+    if ursell <= SOURCE_URSELL_NOTE:
+        return []
+    return [f"far_field.wavemaker: the regular wave's Ursell number H L^2/h^3 at the source is {ursell:.3g} (above "
+            f"{SOURCE_URSELL_NOTE:g}): the linear source also sends a free second harmonic, so the height beats along "
+            f"the flume about its target (measured: 0.96-1.11 of it at Ursell 10.5, 0.97-1.16 at 13, 0.96-1.34 at 20; "
+            f"README \"The far field\"); judge heights where they are measured, not by height_m"]
 
 
 def _damping_notes(far) -> list[str]:
