@@ -280,6 +280,7 @@ class BoussinesqModel:
         self.wall_r = 0 if gr.periodic else 1
         self.terms = []
         self.source = None
+        self.calibration = None  # calibration.Calibration of a cancel_free_harmonic source
         self.eddy = None
         if isinstance(opt.breaking, KennedyBreaking):
             self.eddy = EddyViscosityTerm(self, opt.breaking)
@@ -322,7 +323,13 @@ class BoussinesqModel:
             return
         hs = float(self.opt.depth_at(w.x_m))
         eqs = self.opt.equations
-        if isinstance(w, RegularWaves):
+        if isinstance(w, RegularWaves) and w.cancel_free_harmonic:
+            from .calibration import calibrate_regular
+
+            self.calibration = calibrate_regular(self.opt)
+            c = self.calibration
+            om, amp, ph, om_ref = c.omega, c.amplitude, c.phase, c.omega[0]
+        elif isinstance(w, RegularWaves):
             om = np.array([2 * math.pi / w.period_s])
             amp = np.array([0.5 * w.height_m])
             ph = np.array([w.phase_rad])
@@ -341,6 +348,15 @@ class BoussinesqModel:
                                                       depth=hs if w.type == "tma" else None, g=g)
             om = 2 * math.pi * f
             om_ref = 2 * math.pi / w.tp_s
+        self.set_source(om, amp, ph, om_ref)
+
+    def set_source(self, om, amp, ph, om_ref: float) -> None:
+        """The Wei-Kirby-Sun source term for components amp_n sin(om_n t + ph_n) of the scene's wavemaker, its
+        Gaussian tuned to om_ref (replacing any source already set; the calibration, ``calibration.py``, drives
+        its flat-bed runs through this)."""
+        w, gr, g = self.opt.wavemaker, self.grid, self.g
+        hs = float(self.opt.depth_at(w.x_m))
+        eqs = self.opt.equations
         beta = wavemaker.source_beta(om_ref, hs, w.width_factor, eqs, g)
         D = np.array([wavemaker.source_amplitude(a, o, hs, beta, eqs, g) for a, o in zip(amp, om)])
         r = math.sqrt(36.0 / beta)  # exp(-36) ~ 2e-16
@@ -355,9 +371,13 @@ class BoussinesqModel:
                                  f"{SOURCE_LAND_SHAPE:g} of its peak) reaches dry land at x = "
                                  f"{float(xa[sel][land].min()):.4g} m, where its troughs would be clipped into water "
                                  f"made up: move x_m seaward or lower width_factor")
-        self.source = SourceTerm(gr, (shape, int(sel[0])), D, om, ph, w.ramp_s,
+        old = self.source
+        self.source = SourceTerm(gr, (shape, int(sel[0])), D, np.asarray(om, float), np.asarray(ph, float), w.ramp_s,
                                  0.0 if self.wd is None else self.wd.min_depth_m)
-        self.terms.append(self.source)
+        if old is None:
+            self.terms.append(self.source)
+        else:  # in its place among the terms
+            self.terms[self.terms.index(old)] = self.source
 
     def _build_sponges(self):
         sp, gr = self.opt.sponges, self.grid

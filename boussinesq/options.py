@@ -58,6 +58,11 @@ class RegularWaves(_Strict):
                                 description="delta of Wei et al. (1999): source width W = delta L / 2 (-)")
     ramp_s: float = Field(0.0, ge=0, description="tanh-type ramp-up time [s] (0 = none)")
     phase_rad: float = Field(0.0, description="phase of the source signal [rad]")
+    cancel_free_harmonic: bool = Field(
+        False, description="calibrate the source on flat-bed runs before the run (a few seconds to a minute): its "
+                           "first harmonic to height_m / 2 and a second component at 2 omega that cancels the free "
+                           "second harmonic a linear source sends beside the wave's bound one, which makes the "
+                           "height beat along the flume (boussinesq/calibration.py; README \"The far field\")")
 
 
 class IrregularWaves(_Strict):
@@ -443,6 +448,8 @@ class FarField(_Strict):
                 if w.height_m / h > 0.6:
                     raise ValueError(f"wavemaker.height_m: H/h = {w.height_m / h:.2f} is above 0.6 (no solitary "
                                      "solution of the weakly nonlinear equations)")
+        if w is not None and getattr(w, "cancel_free_harmonic", False):
+            self._check_calibration(w)
         if self.section_interval_s is not None and self.periods():
             Tmin = min(self.periods())
             if self.section_interval_s > Tmin / 20:
@@ -487,6 +494,40 @@ class FarField(_Strict):
                              f"domain ({self.x_min_m:g} … {self.x_max_m:g} m)")
 
 
+    def _check_calibration(self, w) -> None:
+        """What a calibrated regular source (cancel_free_harmonic, boussinesq/calibration.py) needs: dispersive
+        equations (in nswe the free and bound harmonics are the same wave), the two harmonics separating within
+        calibration.MAX_BEAT_WAVELENGTHS wavelengths, the free second harmonic resolved by the grid, and a flat
+        bed under the source (the calibration runs on one)."""
+        from . import calibration
+        from .wavemaker import source_beta
+
+        if self.equations == "nswe":
+            raise ValueError("wavemaker.cancel_free_harmonic: needs dispersive equations (with nswe the free and bound "
+                             "second harmonics travel together: there is nothing to cancel)")
+        h = float(self.depth_at(w.x_m))
+        om, g = 2 * math.pi / w.period_s, self.gravity_m_s2
+        beat = calibration.beat_wavelengths(om, h, self.equations, g)
+        if beat > calibration.MAX_BEAT_WAVELENGTHS:
+            raise ValueError(f"wavemaker.cancel_free_harmonic: at kh = {dispersion.k_model(om, h, self.equations, g) * h:.2f} "
+                             f"the free and bound second harmonics beat over {beat:.3g} wavelengths (more than "
+                             f"{calibration.MAX_BEAT_WAVELENGTHS:g}): too shallow to tell them apart (a cnoidal wave)")
+        L2 = 2 * math.pi / dispersion.k_model(2 * om, h, self.equations, g)
+        if L2 / self.dx_m < SOURCE_CELLS_PER_WAVELENGTH:
+            raise ValueError(f"wavemaker.cancel_free_harmonic: dx_m = {self.dx_m:g} m gives the second harmonic "
+                             f"(L = {L2:.3g} m) {L2 / self.dx_m:.2g} cells per wavelength; at least "
+                             f"{SOURCE_CELLS_PER_WAVELENGTH} are needed")
+        reach = math.sqrt(math.log(1e6) / source_beta(om, h, w.width_factor, self.equations, g))
+        depths = self.depth_at(np.linspace(w.x_m - reach, w.x_m + reach, 65))
+        spread = float(np.ptp(depths)) / h
+        if spread > CALIBRATION_BED_SPREAD:
+            raise ValueError(f"wavemaker.cancel_free_harmonic: the depth under the source ({w.x_m:g} ± {reach:.3g} m) "
+                             f"varies by {100 * spread:.2g} % (at most {100 * CALIBRATION_BED_SPREAD:g} %): the "
+                             f"calibration runs on a flat bed at the source's depth")
+
+
+#: a calibrated source (cancel_free_harmonic) needs the depth under its Gaussian within this share of its own
+CALIBRATION_BED_SPREAD = 0.05
 #: the gauges' sampling: at least this many samples per shortest period of the wavemaker
 GAUGE_SAMPLES_PER_PERIOD = 8
 #: the grid: at least this many cells per wavelength of the wavemaker's peak wave at the source

@@ -127,6 +127,8 @@ class Recorder:
         out = {}
         common = {"equations": opt.equations, "z_alpha_over_h": m.grid.za_ratio,
                   "dx_m": m.grid.dx, "featureType": "timeSeries"}
+        if getattr(m, "calibration", None) is not None:  # a cancel_free_harmonic source: what its calibration did
+            common["source_calibration"] = m.calibration.note()
         t_attrs = _attrs("s", "time since start of the simulation", comment="elapsed model time; CF 4.4 time axes need a reference date ('seconds since ...'), which a simulation has not")
         if "gauges" in self.streams:
             s = self.streams["gauges"]

@@ -169,7 +169,7 @@ def _source_nonlinearity_notes(far) -> list[str]:
     from coupling.formulas import wavelength
 
     w = far.wavemaker
-    if getattr(w, "type", None) != "regular":
+    if getattr(w, "type", None) != "regular" or w.cancel_free_harmonic:
         return []
     h = float(far.depth_at(w.x_m))
     L = float(wavelength(w.period_s, h, far.gravity_m_s2))
@@ -179,7 +179,8 @@ def _source_nonlinearity_notes(far) -> list[str]:
     return [f"far_field.wavemaker: the regular wave's Ursell number H L^2/h^3 at the source is {ursell:.3g} (above "
             f"{SOURCE_URSELL_NOTE:g}): the linear source also sends a free second harmonic, so the height beats along "
             f"the flume about its target (measured: 0.96-1.11 of it at Ursell 10.5, 0.97-1.16 at 13, 0.96-1.34 at 20; "
-            f"README \"The far field\"); judge heights where they are measured, not by height_m"]
+            f"README \"The far field\"); wavemaker.cancel_free_harmonic: true calibrates the source to cancel it, else "
+            f"judge heights where they are measured, not by height_m"]
 
 
 def _damping_notes(far) -> list[str]:
