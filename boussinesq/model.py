@@ -582,7 +582,8 @@ class BoussinesqModel:
     # ------------------------------------------------------------------ diagnostics
     def depth_averaged_velocity(self, u=None, eta=None):
         """U = u_a + (z_a^2/2 - h^2/6) u_xx + (z_a + h/2)(h u)_xx (Nwogu 1993 eq. 2.12), interior cells;
-        fully nonlinear: h^2/6 -> (h^2 - h eta + eta^2)/6 and h/2 -> (h - eta)/2 (Shi et al. 2012 eq. 4)."""
+        fully nonlinear: h^2/6 -> (h^2 - h eta + eta^2)/6 and h/2 -> (h - eta)/2 (Shi et al. 2012 eq. 4).  In
+        breaking or shoreline cells (``brk``) u = P/H is the nonlinear shallow water velocity, U itself."""
         gr = self.grid
         u = self.u if u is None else u
         if not self.dispersive:
@@ -593,8 +594,12 @@ class BoussinesqModel:
         huxx = (hu[NG + 1:gr.n - NG + 1] - 2 * hu[NG:-NG] + hu[NG - 1:-NG - 1]) / dx**2
         if self.fnl:
             e = (self.eta if eta is None else eta)[NG:-NG]
-            return u[NG:-NG] + (0.5 * z**2 - (h**2 - h * e + e**2) / 6) * uxx + (z + 0.5 * (h - e)) * huxx
-        return u[NG:-NG] + (0.5 * z**2 - h**2 / 6) * uxx + (z + 0.5 * h) * huxx
+            U = u[NG:-NG] + (0.5 * z**2 - (h**2 - h * e + e**2) / 6) * uxx + (z + 0.5 * (h - e)) * huxx
+        else:
+            U = u[NG:-NG] + (0.5 * z**2 - h**2 / 6) * uxx + (z + 0.5 * h) * huxx
+        if self.masked:  # breaking or shoreline cells carry u = P/H (nswe): depth-uniform, already U
+            U = np.where(self.brk > 0, u[NG:-NG], U)
+        return U
 
     def mass(self) -> float:
         """Excess volume per unit width sum(eta) dx [m^2]."""

@@ -58,6 +58,11 @@ class _Probes:
                 U = ua + (0.5 * z**2 - (hh**2 - hh * e + e**2) / 6) * sxx + (z + 0.5 * (hh - e)) * txx
             else:
                 U = ua + (0.5 * z**2 - hh**2 / 6) * sxx + (z + 0.5 * hh) * txx
+            if m.masked:  # breaking or shoreline cells carry u = P/H (nswe): depth-uniform, already U
+                nswe = (m.brk[i - NG] > 0) | (m.brk[i + 1 - NG] > 0)
+                U = np.where(nswe, ua, U)
+                sxx = np.where(nswe, 0.0, sxx)
+                txx = np.where(nswe, 0.0, txx)
         else:
             U = ua
             sxx = np.zeros_like(sxx)

@@ -87,3 +87,28 @@ def test_unknown_section_name(run):
     m, out, *_ = run
     with pytest.raises(KeyError, match="not in the file"):
         velocity_profile(out["sections.nc"], "nope", [0.0])
+
+
+def test_breaking_cells_write_their_shallow_water_velocity_as_U():
+    """In a Tonelli-Petti (or shoreline) cell u = P/H is the nonlinear shallow water velocity, depth-uniform: the
+    sections' U and the profile's u_xx, (h u)_xx terms must not add Nwogu's dispersive correction to it (they did:
+    U = 1.057 u at kh = 1, over-driving a piston fed from such a section)."""
+    import numpy as np
+
+    from boussinesq.kernels.fv import NG
+    from boussinesq.model import BoussinesqModel
+    from boussinesq.options import FarField
+
+    far = FarField(duration_s=1.0, x_min_m=0.0, x_max_m=20.0, dx_m=0.05, bathymetry=[[0.0, 0.5], [20.0, 0.5]],
+                   breaking={"type": "tonelli_petti"}, sections=[{"name": "s", "x_m": 10.02}])
+    m = BoussinesqModel.from_options(far)
+    x = m.grid.x_all
+    k = 2.0  # kh = 1
+    m.u[:] = 0.1 * np.cos(k * x)
+    m.eta[:] = 0.0
+    disp = m.rec.sp.values(m.eta, m.u)
+    assert abs(disp[4, 0] - disp[1, 0]) > 0.03 * abs(disp[1, 0])  # dispersive cells: U differs from u_alpha
+    m.brk[:] = 1.0
+    e, ua, sxx, txx, U = m.rec.sp.values(m.eta, m.u)
+    assert U[0] == ua[0] and sxx[0] == 0.0 and txx[0] == 0.0
+    np.testing.assert_array_equal(m.depth_averaged_velocity(), m.u[NG:-NG])
