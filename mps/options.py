@@ -252,8 +252,9 @@ class PressureProbe(_Strict):
     x_m: float
     z_m: float
     radius_m: float | None = Field(
-        None, gt=0, description="sensor radius: mean over fluid and surface-wall particles within it "
-                                "(default r_e of the number density)")
+        None, gt=0, description="sensor radius, at least particle_spacing_m: the reading is the value at (x_m, z_m) "
+                                "of a least-squares linear fit over the fluid particles within it (default r_e of "
+                                "the number density; mps/probes.Pressure)")
 
 
 class FrontProbe(_Strict):
@@ -525,6 +526,9 @@ class NearField(_Strict):
             names.add(p.name)
             if p.kind == "paddle" and self.wavemaker is None:
                 raise ValueError(f"probes[{k}]: a paddle probe needs a wavemaker")
+            if p.kind == "pressure" and p.radius_m is not None and p.radius_m < self.particle_spacing_m:
+                raise ValueError(f"probes[{k}].radius_m = {p.radius_m:g} m is below particle_spacing_m = "
+                                 f"{self.particle_spacing_m:g} m: the sensor would see no particle at times")
             for attr, lo, hi in (("x_m", d.x_min_m, d.x_max_m), ("z_m", d.z_min_m, d.z_max_m),
                                  ("z_min_m", d.z_min_m, d.z_max_m), ("z_max_m", d.z_min_m, d.z_max_m),
                                  ("about_z_m", d.z_min_m, d.z_max_m), ("crest_z_m", -np.inf, d.z_max_m),

@@ -5,7 +5,10 @@ Each probe is built from its scene entry and samples the model state; the model 
 time).  Spray is not taken as the water surface or the surge front (:func:`water`): fluid particles with number
 density below ``SPRAY_FRACTION * n0`` (drops in the air), and fluid particles in a cluster of fewer than
 ``SPRAY_CLUSTER`` fluid particles linked within ``LINK_RADIUS`` d0 of each other (drops on a wall or in a corner,
-whose number density the wall particles fill up).
+whose number density the wall particles fill up).  A pressure probe reads the fluid's own field at its point (a
+linear least-squares fit over the fluid particles in its disc, :class:`Pressure`), 0 in the air; a column gauge
+divides the volume change by the share of the B-spline its lattice columns hold (:class:`ColumnGauge`), so walls
+within 2 d0 do not lower it.
 """
 
 from __future__ import annotations
@@ -22,6 +25,9 @@ from .options import (CountProbe, FrontProbe, GaugeProbe, OvertoppingProbe, Padd
 SPRAY_FRACTION = 0.4
 SPRAY_CLUSTER = 5
 LINK_RADIUS = 1.5
+#: pressure probe: the largest condition number of the fit's normal matrix (coordinates in d0) still solved; a
+#: half disc on a face gives ~20, a quarter disc in a corner ~60, a sliver of particles thousands
+FIT_CONDITION_MAX = 1.0e3
 #: said in the comment of every probe that reads the pressure
 FIRST_SAMPLE = "; the sample at t = 0 precedes the first pressure solve and reads 0"
 
@@ -82,13 +88,19 @@ class ColumnGauge:
     """Elevation from the volume of the water column under x (``method: column``):
 
         D(x, t) = d0 * sum_j phi((x_j - x) / d0)        (fluid particles j, each of area d0^2; ``bspline3``)
-        eta(t)  = eta(0) + D(x, t) - D(x, 0)
+        S(x)    = sum_c phi((x_c - x) / d0)             (the lattice columns c holding fluid at t = 0)
+        eta(t)  = eta(0) + (D(x, t) - D(x, 0)) / S(x)
 
     with eta(0) the surface gauge's reading at t = 0 (the lattice's top row + d0/2, exactly the fluid region's top
-    for water at rest).  For an incompressible fluid with a single-valued surface this is the surface elevation;
-    for particles it averages the whole column of ~4 lattice columns instead of picking the top particle, so it
-    is quieter and does not depend on how the surface layer packs.  It counts spray and overhanging water as part
-    of the column (use the surface gauge where waves break) and needs water under x at t = 0."""
+    for water at rest).  S = 1 (to round-off) where all the columns within 2 d0 hold water; within 2 d0 of a solid
+    face the wall-side columns are missing and S < 1 (1/2 on the face), so dividing by it restores the partition of
+    unity: a level change of the whole strip reads exactly that change up to the face.  For an incompressible fluid
+    with a single-valued surface this is the surface elevation; for particles it averages the whole column of ~4
+    lattice columns instead of picking the top particle, so it is quieter and does not depend on how the surface
+    layer packs.  It counts spray and overhanging water as part of the column (use the surface gauge where waves
+    break), needs water under x at t = 0 (within d0 of x, where the surface gauge finds eta(0)), and takes the
+    columns that are dry at t = 0 as walls: water arriving there later (a gauge at a shoreline) is over-weighted
+    by 1/S."""
 
     units = "m"
     long_name = "free-surface elevation above still water (water-column volume)"
@@ -102,35 +114,90 @@ class ColumnGauge:
         if self.depth0 <= 0.0:
             raise ValueError(f"probes[{index}] ({opt.name}): a column gauge needs water under "
                              f"x = {opt.x_m:g} m at t = 0")
+        P = model.particles
+        if not ((np.abs(P.x - self.x) < self.d0) & water(model)).any():
+            raise ValueError(f"probes[{index}] ({opt.name}): a column gauge needs water under x = {opt.x_m:g} m at "
+                             "t = 0: the fluid within 2 d0 of x gives it a column, but none (spray aside) lies within "
+                             "d0 of x, where the surface gauge reads eta(0)")
+        self.weight = self._weight(model)
         self.eta0 = Gauge(opt, model).sample(model)
-        self.comment = ("eta(0) + D(t) - D(0), D = d0 sum_j phi((x_j - x)/d0) over the fluid particles (cubic "
+        self.comment = ("eta(0) + (D(t) - D(0))/S, D = d0 sum_j phi((x_j - x)/d0) over the fluid particles (cubic "
                         "B-spline phi, a partition of unity on the lattice): the water column's volume per unit "
-                        "length; spray and overhangs count as water")
+                        "length; S = sum of phi over the lattice columns holding fluid at t = 0 "
+                        f"(here {self.weight:.6g}; below 1 within 2 d0 of a wall); spray and overhangs count as water")
 
     def _depth(self, m) -> float:
         P = m.particles
         sel = (P.kind == FLUID) & (np.abs(P.x - self.x) < 2.0 * self.d0)
         return float(self.d0 * bspline3((P.x[sel] - self.x) / self.d0).sum())
 
+    def _weight(self, m) -> float:
+        """S: phi summed over the distinct x of the fluid particles within 2 d0 of x (the lattice columns; x closer
+        than d0/2 are one column)."""
+        P = m.particles
+        xs = np.sort(P.x[(P.kind == FLUID) & (np.abs(P.x - self.x) < 2.0 * self.d0)])
+        first = np.r_[True, np.diff(xs) > 0.5 * self.d0]
+        columns = np.add.reduceat(xs, np.flatnonzero(first)) / np.diff(np.r_[np.flatnonzero(first), xs.size])
+        return float(bspline3((columns - self.x) / self.d0).sum())
+
     def sample(self, m) -> float:
-        return self.eta0 + self._depth(m) - self.depth0
+        return self.eta0 + (self._depth(m) - self.depth0) / self.weight
 
 
 class Pressure:
+    """Pressure at the point (x, z) (options.PressureProbe): the value there of the least-squares linear fit
+
+        p ~ a + b (x_j - x) + c (z_j - z)        (uniform weights; the reading is a)
+
+    over the non-spray fluid particles j (:func:`water`) within ``radius_m`` of the point (default r_e of the number
+    density).  The fit is exact for a linear field, so a probe on a wall face reads the fluid's pressure continued
+    to the face whatever part of the disc the wall cuts off; the wall particles, whose deeper rows do not carry the
+    fluid's field, are not used.  Where the fit is degenerate (fewer than 3 particles, or nearly collinear: the
+    normal matrix, in coordinates of d0, has a condition number above ``FIT_CONDITION_MAX``) the reading is the plain
+    mean of those particles.  A probe farther than d0 from every such particle is in the air and reads 0, and so
+    does a negative fit at a point above the highest water particle within d0 of x (the fit would continue the
+    field past the top row, which holds p = 0, to -rho g d0 at the air's edge; suction inside the water is kept)."""
+
     units = "Pa"
     long_name = "pressure"
     standard_name = None
 
-    def __init__(self, opt: PressureProbe, model):
+    def __init__(self, opt: PressureProbe, model, index: int | None = None):
         self.name = opt.name
         self.x, self.z = opt.x_m, opt.z_m
+        self.d0 = model.d0
         self.radius = opt.radius_m or model.re_n
-        self.comment = f"mean pressure of fluid and surface-wall particles within {self.radius:g} m" + FIRST_SAMPLE
+        if self.radius < self.d0:
+            where = f"probes[{index}] ({opt.name})" if index is not None else f"pressure probe {opt.name}"
+            raise ValueError(f"{where}: radius_m = {self.radius:g} m is below the particle spacing d0 = {self.d0:g} m: "
+                             "the sensor would see no particle at times")
+        self.comment = (f"value at the probe point of the least-squares linear fit p ~ a + b dx + c dz over the "
+                        f"non-spray fluid particles within {self.radius:g} m (wall particles not used; exact for a "
+                        f"linear field, so on a wall face it is the fluid's pressure continued to the face); their "
+                        f"mean where the fit is degenerate (fewer than 3, or nearly collinear); 0 where no such "
+                        f"particle lies within d0 (air), and no negative value above the water's top particle" + FIRST_SAMPLE)
 
     def sample(self, m) -> float:
         P = m.particles
-        sel = (P.kind <= WALL) & ((P.x - self.x) ** 2 + (P.z - self.z) ** 2 < self.radius**2)
-        return float(P.p[sel].mean()) if sel.any() else 0.0
+        w = np.flatnonzero(water(m))
+        dx = (P.x[w] - self.x) / self.d0
+        dz = (P.z[w] - self.z) / self.d0
+        r2 = dx * dx + dz * dz
+        if not w.size or r2.min() > 1.0:
+            return 0.0  # air: no water particle within d0
+        sel = r2 <= (self.radius / self.d0) ** 2  # holds the nearest particle, as radius >= d0
+        p = P.p[w[sel]]
+        if p.size < 3:
+            return float(p.mean())
+        A = np.column_stack([np.ones(p.size), dx[sel], dz[sel]])
+        N = A.T @ A
+        if np.linalg.cond(N) > FIT_CONDITION_MAX:
+            return float(p.mean())
+        value = float(np.linalg.solve(N, A.T @ p)[0])
+        strip = np.abs(dx) < 1.0
+        if value < 0.0 and (not strip.any() or dz[strip].max() < 0.0):
+            return 0.0  # above the water's top particle: the fit's continuation past the p = 0 row is no suction
+        return value
 
 
 class WallForce:
@@ -298,6 +365,8 @@ def build_probes(options, model) -> list:
             out.append(WallMoment(p, model, k))
         elif isinstance(p, WallForceProbe):
             out.append(WallForce(p, model, k))
+        elif isinstance(p, PressureProbe):
+            out.append(Pressure(p, model, k))
         else:
             out.append(_KINDS[type(p)](p, model))
     return out

@@ -6,7 +6,7 @@ reported, no particle below the floor or through a wall, particle count unchange
 Measured (Jacobi-PCG default solver, ``pytest -s`` prints the numbers): mean p/(rho g h) = 0.991, std 0.0033
 (solver of commit 973e956), 0.996, std 0.0029 (working tree of 18:05 UTC); with the corrected gradient default
 (2026-12-12) 0.9823, std 0.0036, and 0.9821, std 0.0026 in its 2026-12-16 form; 0.9807, std 0.0022 with the
-pressure stage at r_k (2026-12-18); 0.9811, std 0.0023 without the clamp of negative pressures (2026-12-19) -- inside 2 % with 0.2 % to spare (the d0/2 offset accounts for 1.0 %).  The d0/2 offset of the top
+pressure stage at r_k (2026-12-18); 0.9811, std 0.0023 without the clamp of negative pressures (2026-12-19) -- inside 2 % with 0.2 % to spare (the d0/2 offset accounts for 1.0 %); 0.9919, std 0.0026 since the probe reads the fluid's field at its point by a linear least-squares fit (2026-12-25, mps/probes.Pressure: the disc mean before took in the bed's three surface-wall rows, whose deeper two do not carry the hydrostatic field, and read 0.4 rho g d0 = 0.8 % low; the particles are unchanged).  The d0/2 offset of the top
 particle row alone predicts rho g (h - d0/2) = 0.990 rho g h.  The noise guard below is the measured level with
 a margin (regression guard, not a target).  For the record: the same tank 0.4 m wide and 0.3 m deep (h/d0 = 30)
 gave 0.979-0.981, i.e. just outside 2 % (the d0/2 offset alone is 1.7 % there); hence h/d0 = 50 for the case.
