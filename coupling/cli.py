@@ -102,10 +102,11 @@ def _scene_notes(scene) -> list[str]:
     """The far field's expected numerical damping (:func:`_far_field_notes`), the near field's box faces off the
     particle lattice (mps.geometry.lattice_notes), a wall at the domain's edge too thin for the kernel
     (mps.geometry.thin_wall_problem) and a paddle room longer than the flat bed in front of the paddle
-    (mps.wavemaker.scene_flat_room), for validate and run."""
+    (mps.wavemaker.scene_flat_room) or a room behind it longer than the bed under it (scene_back_room_notes), for
+    validate and run."""
     from mps.geometry import build_particles, lattice_notes, thin_wall_problem
     from mps.options import NearField
-    from mps.wavemaker import scene_flat_room
+    from mps.wavemaker import scene_back_room_notes, scene_flat_room
 
     notes = _far_field_notes(getattr(scene, "far_field", None))
     nf = getattr(scene, "near_field", None)
@@ -122,6 +123,7 @@ def _scene_notes(scene) -> list[str]:
             notes.append(f"near_field.wavemaker.max_forward_m = {nf.wavemaker.max_forward_m:g} m is more than the "
                          f"flat bed in front of the paddle ({flat:.4g} m): the paddle goes no further forward (a "
                          f"nest's stroke beyond it is refused, absorption and make-up stop there)")
+        notes += scene_back_room_notes(nf, P)
     return notes
 
 

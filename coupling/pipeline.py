@@ -15,8 +15,9 @@
 3. the **coupler**: :func:`coupling.stroke.build_stroke` on ``out_dir/far_field/sections.nc``, one
    layer per near-field particle row of the paddle (from the bed to the top of the paddle), written
    to ``out_dir/stroke.nc``; :func:`coupling.stroke.check_stroke_fits` against the paddle's room
-   (``max_back_m``, ``max_forward_m``) and :func:`coupling.stroke.check_stroke_flat_bed` against the flat bed in
-   front of it (mps.wavemaker.scene_flat_room) -- a stroke that does not fit is a SceneError naming the
+   (``max_back_m``, ``max_forward_m``), :func:`coupling.stroke.check_stroke_flat_bed` against the flat bed in
+   front of it (mps.wavemaker.scene_flat_room) and :func:`coupling.stroke.check_stroke_back_room` against the bed
+   behind its face (mps.wavemaker.scene_back_room) -- a stroke that does not fit is a SceneError naming the
    extra length;
 4. the **near field** (``mps.model.MPSModel``) into ``out_dir/`` with a copy of its options whose
    wavemaker points at ``stroke.nc`` (and carries ``nest.absorption``).
@@ -48,9 +49,9 @@ import xarray as xr
 
 from coupling.errors import SceneError
 from coupling.formulas import wavenumber
-from coupling.stroke import (DEFAULT_DRIFT_PERIODS, RECORD_END_SAMPLES, build_stroke, check_stroke_fits,
-                             check_stroke_flat_bed, linear_section)
-from mps.wavemaker import scene_flat_room
+from coupling.stroke import (DEFAULT_DRIFT_PERIODS, RECORD_END_SAMPLES, build_stroke, check_stroke_back_room,
+                             check_stroke_fits, check_stroke_flat_bed, linear_section)
+from mps.wavemaker import scene_back_room, scene_flat_room
 
 __all__ = ["run_nest", "check_nest", "check_near_field", "check_far_field_isolated", "wall_layers_for",
            "near_field_depth_at_paddle", "nest_near_field"]
@@ -226,8 +227,9 @@ def check_near_field(scene: Any, near_factory: Callable[[Any], Any] | None = Non
     ``tempfile.TemporaryDirectory`` (never the run's output directory) and the near field reads it with the options
     the run gives it (:func:`nest_near_field`: ``stroke_file``, ``nest.absorption``; its ``volume_make_up`` is its
     own).  The one check that still needs the far field is the stroke's room: whether the far field's actual motion
-    fits the wavemaker (:func:`coupling.stroke.check_stroke_fits`, "... needs more room in front / behind") and the
-    flat bed in front of it (:func:`coupling.stroke.check_stroke_flat_bed`); :func:`run_nest` makes it on the real
+    fits the wavemaker (:func:`coupling.stroke.check_stroke_fits`, "... needs more room in front / behind"), the
+    flat bed in front of it (:func:`coupling.stroke.check_stroke_flat_bed`) and the bed behind it
+    (:func:`coupling.stroke.check_stroke_back_room`); :func:`run_nest` makes it on the real
     stroke, after the far field.  Runs the rest of :func:`check_nest` first (their errors come first)."""
     check_nest(scene, near_factory=near_factory)
 
@@ -366,6 +368,7 @@ def run_nest(scene: Any, out_dir: str | Path, scene_json: str, progress: bool = 
         stroke = _build_stroke(ds, far, nest, z_layers, t0, t1)
         check_stroke_fits(stroke, nf.wavemaker.max_back_m, nf.wavemaker.max_forward_m)
         check_stroke_flat_bed(stroke, scene_flat_room(nf))
+        check_stroke_back_room(stroke, scene_back_room(nf))
     except ValueError as exc:
         raise fail(f"nest: {exc}") from None
     from coupling.output import write_netcdf

@@ -40,7 +40,8 @@ Pipeline of :func:`build_stroke` (each step documented where it is implemented):
 7. X_k = cumulative trapezoid of V_k from X = 0 at t = 0.
 
 The MPS wavemaker interpolates X, V linearly in time; wall particles above the top layer follow the
-top layer.  ``check_stroke_fits`` compares the stroke with the room the near field gives the wall.
+top layer.  ``check_stroke_fits`` compares the stroke with the room the near field gives the wall,
+``check_stroke_flat_bed`` / ``check_stroke_back_room`` with the bed in front of / behind the paddle.
 """
 
 from __future__ import annotations
@@ -61,6 +62,7 @@ __all__ = [
     "biesel_filter",
     "build_stroke",
     "check_stroke_fits",
+    "check_stroke_back_room",
     "ramp",
     "linear_section",
     "wall_layers",
@@ -431,3 +433,18 @@ def check_stroke_flat_bed(stroke: xr.Dataset, flat_room_m: float) -> None:
         raise ValueError(f"the wall moves {xmax:.4g} m forward ({_where(stroke, np.argmax(X))}) but the "
                          f"bed in front of the paddle is flat for only {flat_room_m:.4g} m (a paddle driven over a "
                          f"rising bed squeezes water through it): needs {xmax - flat_room_m:.4g} m more flat bed")
+
+
+def check_stroke_back_room(stroke: xr.Dataset, back_room_m: float) -> None:
+    """Raise ValueError if the stroke takes the paddle further back than the bed under it continues behind its face
+    (``back_room_m``, mps.wavemaker.scene_back_room: to the last fixed particle of the row under the paddle's bottom
+    row).  ``max_back_m`` is the room the scene declares; a retreat within it but past the end of the bed took the
+    water that follows the face off the bed ('fluid particle(s) escaped the domain'); the error names the bed
+    needed."""
+    X = np.asarray(stroke["X"].values, dtype=float)
+    back = -float(X.min())
+    if back > back_room_m + 1e-12:
+        raise ValueError(f"near_field.wavemaker.max_back_m: the wall moves {back:.4g} m back "
+                         f"({_where(stroke, np.argmin(X))}) but the bed under the paddle continues only "
+                         f"{back_room_m:.4g} m behind its face (the water would follow the paddle off the end of "
+                         f"the bed): needs {back - back_room_m:.4g} m more bed behind the paddle")

@@ -826,6 +826,7 @@ class MPSModel:
         if wm is not None and (wm.absorb or wm.make_up is not None) and wm.t is not None:
             # shared by the corrections: the flat bed they may use, the steps either (or both) was clipped in
             ds.attrs["paddle_flat_room_m"] = wm.flat_room
+            ds.attrs["paddle_back_room_m"] = wm.back_room
             ds.attrs["paddle_saturated_steps"] = wm.saturated_steps
         return {"probes.nc": ds}
 

@@ -24,11 +24,23 @@ re-reflected.  Two guards keep the corrected paddle inside its room (``max_back_
   lattice column settling by a fraction of d0 is not a wave) and the integration leaks, dX_c/dt = u_c - X_c/tau, so a mean set-up or surge at the face (which the linear
   correction would follow for ever) bleeds back to zero; tau = ``absorption_drift_time_s`` or, by default,
   5 mean periods of the target elevation (its mean zero-up-crossing period), so waves are absorbed and
-  only the slow drift is given back;
-* X + X_c is clipped to the room, layer by layer the most restrictive one setting the limit, and a forward X_c
+  only the slow drift is given back.  The running mean starts at the first reading (the error measured on the
+  water at rest when the model is built, at t = 0: eta_m - eta_target(0)), not at 0: the declared still-water
+  level may differ from the surface the lattice builds in front of the paddle by up to d0/2
+  (``_check_still_water_level``), and from 0 the absorber integrated that standing offset for about tau before
+  the high-pass had learnt it (0.1 m of water, d0 = 0.01 m, still_water_level_m 0.096: the paddle walked 72.9 mm
+  back over tau = 5 s; 0.104: 30 mm forward, into the clip; now both move as with 0.1);
+* X + X_c is clipped to the room, layer by layer the most restrictive one setting the limit, a forward X_c
   to the flat bed in front of the paddle (:func:`_flat_room`; the H0 = 27 cm low-crest case with absorption lost a
-  particle through its 1/20 bed at x = 0.275 m without this clip); the clipped steps are counted
+  particle through its 1/20 bed at x = 0.275 m without this clip) and a backward one to the bed behind its face
+  (:func:`_back_room`: the water follows a retreating paddle, off the end of a bed that stops short of
+  ``max_back_m``); the clipped steps are counted
   (``saturated_steps``, written to probes.nc attributes) so a run that leans on the limit says so.
+
+The stroke itself must stay on that bed too: a stroke going further back than :func:`_back_room` is refused when the
+model is built (``near_field.wavemaker.max_back_m``), as one beyond ``max_back_m`` / ``max_forward_m`` is (a
+0.15 m retreat within max_back_m = 0.2 m over a bed ending 0.05 m behind the face was accepted, and the water
+followed the paddle off the bed: 'fluid particle(s) escaped the domain').
 
 Volume make-up (``volume_make_up: <overtopping probe>``): the far field that drives the paddle has no structure,
 so its section carries no net flux towards the wall, and every particle that overtops the crest is lost to the
@@ -44,6 +56,7 @@ so the paddle pushes in the overtopped volume (its mean velocity is q / h) witho
 is clipped to the room with X and X_c (counted in ``saturated_steps``), and to the flat bed in front of the paddle
 (:func:`_flat_room`: the face stays a spacing short of the first fixed particle at the height of its rows, e.g. a
 sloping bed's first step; never pulling the stroke back): over a rising bed the paddle squeezes water through it.
+(Behind, the same clip stops it at :func:`_back_room`.)
 """
 
 from __future__ import annotations
@@ -81,7 +94,7 @@ class MovingWall:
         self.saturated_steps = 0  # steps in which a correction (absorption, make-up, or both) was clipped
         self.absorption_clipped_steps = 0
         self.make_up_clipped_steps = 0
-        self.err_mean = 0.0
+        self.err_mean = 0.0  # the running mean of the absorber's error; from its reading at t = 0 (below)
         self.x_corr_range = [0.0, 0.0]
         self.tau = opt.absorption_drift_time_s
         self.make_up = opt.volume_make_up  # overtopping probe name, or None
@@ -92,6 +105,8 @@ class MovingWall:
         self.flat_room = np.inf  # flat bed in front of the paddle, for the corrections (absorption, make-up)
         if self.make_up is not None or self.absorb:
             self.flat_room = _flat_room(P, self.idx, model.d0)
+        # the bed behind the paddle's face, for the stroke and the corrections (only a stroke moves the paddle)
+        self.back_room = _back_room(P, self.idx, model.d0) if opt.stroke_file is not None else np.inf
         self._X_placed = 0.0  # displacement the paddle stands at (it starts at rest, X = 0)
         self._X_new = None
         if opt.stroke_file is None and (self.absorb or self.make_up is not None):
@@ -109,12 +124,24 @@ class MovingWall:
                 raise ValueError(
                     f"near_field.wavemaker: stroke {Xmin:.3f} … {Xmax:.3f} m does not fit the room "
                     f"(-{opt.max_back_m} … +{opt.max_forward_m} m)")
+            if Xmin < -self.back_room - 1e-12:
+                raise ValueError(
+                    f"near_field.wavemaker.max_back_m: the stroke moves {-Xmin:.4g} m back but the bed under the "
+                    f"paddle continues only {self.back_room:.4g} m behind its face (max_back_m is {opt.max_back_m:g}; "
+                    f"the water would follow the paddle off the end of the bed): needs "
+                    f"{-Xmin - self.back_room:.4g} m more bed behind the paddle")
             self.layer = np.abs(self.z_rest[:, None] - self.z_layers[None, :]).argmin(axis=1)
             if self.tau is None:
                 self.tau = 5.0 * mean_period(self.t, self.eta_target)
             if self.tau_m is None:
                 self.tau_m = mean_period(self.t, self.eta_target)
             self.vmax = float(np.abs(self.V).max()) if self.V.size else 0.0
+            if self.absorb:
+                # the absorber's running mean of the error starts at its first reading, the water at rest at t = 0
+                # (measured eta - eta_target(0)), not at 0: the declared still-water level may be up to d0/2 off the
+                # surface the lattice builds in front of the paddle (_check_still_water_level), and a mean from 0
+                # fed that standing offset back for about tau (module docstring)
+                self.err_mean = self._measure_eta(P) - float(self.eta_target[0])
         # the paddle's lattice rows for kernels/paddle_guard.py: per row its face and back columns at rest and
         # its layer (a row's particles share their rest height, so their layer)
         d0 = model.d0
@@ -197,7 +224,7 @@ class MovingWall:
             target = (1 - am) * self.eta_target[jm] + am * self.eta_target[jm + 1]
             dt = t - self._t_last
             # high-passed elevation error: a steady offset (the lattice column settling by a fraction of d0,
-            # a set-up at the face) is not a wave to absorb
+            # a set-up at the face) is not a wave to absorb; the mean starts at the reading at t = 0 (__init__)
             err = self._measure_eta(P) - target
             self.err_mean += (err - self.err_mean) * min(dt / self.tau, 1.0)
             u_c = absorption_velocity(err - self.err_mean, 0.0, self.depth,
@@ -223,11 +250,11 @@ class MovingWall:
 
     def _clip_correction(self, x: float, X: np.ndarray) -> tuple[float, bool]:
         """(x clipped, whether it was): a uniform correction x (absorption, make-up) added to the layers' X,
-        clipped so that every layer stays inside the room, and forward only over the flat bed in front of the
-        paddle (:func:`_flat_room`; the limit never pulls X itself back).  ``move`` counts a step with a clip
-        once in ``saturated_steps`` (and per correction in ``absorption_clipped_steps`` /
-        ``make_up_clipped_steps``)."""
-        lo = self.room[0] - X.min()
+        clipped so that every layer stays inside the room, forward only over the flat bed in front of the
+        paddle (:func:`_flat_room`) and back only over the bed behind its face (:func:`_back_room`; neither limit
+        moves X itself).  ``move`` counts a step with a clip once in ``saturated_steps`` (and per correction in
+        ``absorption_clipped_steps`` / ``make_up_clipped_steps``)."""
+        lo = min(max(self.room[0], -self.back_room) - X.min(), 0.0)
         hi = max(min(self.room[1], self.flat_room) - X.max(), 0.0)
         if x < lo or x > hi:
             return min(max(x, lo), hi), True
@@ -295,6 +322,26 @@ def _flat_room(P, idx, d0: float) -> float:
     return float(P.x[fixed].min() - face - d0) if fixed.any() else np.inf
 
 
+def _back_room(P, idx, d0: float) -> float:
+    """How far [m] the paddle may go back before its face leaves the bed it slides on: from its face (at rest) back to
+    the last fixed (non-paddle) wall particle of the row directly under its bottom row, followed from under the
+    face without a gap: the face may stand over the bed's last column.  Further back the water that follows the
+    face falls off the end of the bed (a bed ending 0.05 m behind the face, d0 = 0.01 m: a 0.05 m retreat kept all
+    400 particles on it for 1.5 s, 0.06 m lost one through the corner at 1.04 s, a 0.15 m retreat within
+    max_back_m = 0.2 m at 0.58 s: 'fluid particle(s) escaped the domain').  0 when no fixed particle stands under
+    the face (nothing to retreat over)."""
+    face = float(P.x[idx].max())
+    z_bed = float(P.z[idx].min()) - d0  # the row under the paddle's bottom row
+    bed = ((P.kind != FLUID) & (P.moving == 0) & (np.abs(P.z - z_bed) < 0.5 * d0)
+           & (P.x < face + 0.5 * d0))
+    xs = np.sort(P.x[bed])[::-1]  # from the face backwards
+    if xs.size == 0 or xs[0] < face - 0.5 * d0:
+        return 0.0
+    gap = np.flatnonzero(xs[:-1] - xs[1:] > 1.5 * d0)
+    end = float(xs[gap[0]] if gap.size else xs[-1])
+    return max(face - end, 0.0)
+
+
 def _paddle_at_rest(opt, P=None):
     """(P, idx): a scene's initial particles (built unless given) and the paddle's among them; ValueError
     ``NO_PADDLE`` when it has none."""
@@ -357,6 +404,29 @@ def scene_flat_room(opt, P=None) -> float:
         return np.inf
     P, idx = _paddle_at_rest(opt, P)
     return _flat_room(P, idx, opt.particle_spacing_m)
+
+
+def scene_back_room(opt, P=None) -> float:
+    """:func:`_back_room` of a near-field scene's paddle at rest (from the initial particles ``P``, built unless
+    given; inf without a wavemaker): how far back the bed under the paddle continues behind its face, for the
+    coupler's check of the stroke before any run (coupling.stroke.check_stroke_back_room)."""
+    if opt.wavemaker is None:
+        return np.inf
+    P, idx = _paddle_at_rest(opt, P)
+    return _back_room(P, idx, opt.particle_spacing_m)
+
+
+def scene_back_room_notes(opt, P=None) -> list[str]:
+    """``validate``'s note (coupling.cli._scene_notes) when a near-field scene's ``max_back_m`` is more than the bed
+    behind its paddle's face (:func:`scene_back_room`); [] otherwise or without a wavemaker."""
+    if opt.wavemaker is None:
+        return []
+    back = scene_back_room(opt, P)
+    if opt.wavemaker.max_back_m <= back + 1e-9:
+        return []
+    return [f"near_field.wavemaker.max_back_m = {opt.wavemaker.max_back_m:g} m is more than the bed behind the "
+            f"paddle's face ({back:.4g} m): the paddle goes no further back (a stroke beyond it is refused, "
+            f"absorption and make-up stop there; further back the water would follow it off the end of the bed)"]
 
 
 #: a stroke file's first sample must lie this close to t = 0 [s], and its first displacement to X = 0 [m]: the
