@@ -1253,7 +1253,7 @@ def pool(analyses: list[RunAnalysis], n_boot: int = 2000, seed: int = 0) -> list
                 a.h_toe is not None and abs(a.h_toe - first.h_toe) > POOL_TOL * max(1.0, abs(first.h_toe))):
             raise ValueError(f"{a.out_dir}: toe depth {a.h_toe} m differs from {first.out_dir}'s {first.h_toe} m: "
                              "pool members of the same structure")
-    w = np.array([a.t_end for a in analyses], dtype=float)
+    w = np.array([a.t_end - a.t_skip for a in analyses], dtype=float)  # each member's q window
     bases = sorted({a.basis for a in analyses})
     if len(bases) > 1:
         raise ValueError(f"the members' wave bases differ ({', '.join(bases)}): give --regular or --irregular")

@@ -191,3 +191,19 @@ def test_wall_forces_pooled(tmp_path):
     assert "Wall forces per unit width, members pooled" in md and "| F_wall |" in md and "m001" in md
     assert "Wall moments per unit width" in md and "| M_wall |" in md
     assert fgm["goda_force"] == pytest.approx(gp.moment(0.0 - SWL, 0.175 - SWL, 0.0 - SWL), rel=1e-12)
+
+
+def test_pooled_waves_are_weighted_by_the_members_windows(tmp_path):
+    """Hm0 and T_m-1,0 are each member's over its q window [t_skip, t_end]: the energy pooling weighs them by that
+    window's length (it took t_end, so a member whose window starts later weighed as much as a full one)."""
+    import dataclasses
+
+    a = _member(tmp_path, "m000", np.where(np.arange(37) % 3 == 0, 2e-4, 0.0))
+    b = _member(tmp_path, "m001", np.where(np.arange(37) % 2 == 0, 5e-4, 0.0), toe_scale=1.5)
+    A, B = analyse_run(a), analyse_run(b)
+    B = dataclasses.replace(B, t_skip=B.t_skip + 0.5 * (B.t_end - B.t_skip))
+    (p,) = pool([A, B])
+    wa, wb = A.t_end - A.t_skip, B.t_end - B.t_skip
+    assert p["Hm0"] == pytest.approx(np.sqrt((wa * A.Hm0**2 + wb * B.Hm0**2) / (wa + wb)), rel=1e-12)
+    assert p["Tm10"] == pytest.approx((wa * A.Hm0**2 * A.Tm10 + wb * B.Hm0**2 * B.Tm10)
+                                      / (wa * A.Hm0**2 + wb * B.Hm0**2), rel=1e-12)
