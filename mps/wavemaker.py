@@ -293,7 +293,10 @@ class MovingWall:
         return self._model.particles
 
     def _measure_eta(self, P) -> float:
-        """Elevation above SWL of the water in a strip d0 wide just in front of the paddle face."""
+        """Elevation above SWL of the water in front of the paddle face: the highest fluid particle + d0/2 in the
+        strip from d0/2 (plus ``absorption_gauge_offset_m``) to 2.5 d0 (plus it) in front of the face's particle
+        centres, i.e. 2 d0 wide, centred ~1.5 d0 + offset from the face (the target is the far field's eta at the
+        section, the face at rest: the phase k (1.5 d0 + offset) between the two is not compensated)."""
         d0 = self._model.d0
         idx = self._indices(P)
         face = P.x[idx].max() + 0.5 * d0 + self.gauge_offset
