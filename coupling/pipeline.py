@@ -149,6 +149,10 @@ def _default_near_factory(nf):
     return MPSModel.from_options(nf)
 
 
+#: check_nest notes a near-field depth at the paddle farther than this many spacings from the section's depth
+DEPTH_NOTE_SPACINGS = 0.5
+
+
 def check_nest(scene: Any, *, near_field: bool = True,
                near_factory: Callable[[Any], Any] | None = None) -> tuple[list[str], float, float, np.ndarray]:
     """The nest's checks that need no run (step 1 of :func:`run_nest`, and what ``flume-nest validate`` and a
@@ -208,6 +212,11 @@ def check_nest(scene: Any, *, near_field: bool = True,
         raise ValueError(f"near_field.wavemaker.still_water_level_m: near-field depth at the paddle "
                          f"{h_nf:.4g} m differs from the far-field depth at section '{nest.section}' "
                          f"{h_sec:.4g} m by more than {tol:.3g} m")
+    if abs(h_nf - h_sec) > DEPTH_NOTE_SPACINGS * nf.particle_spacing_m:
+        notes.append(f"nest: the near field's depth at the paddle ({h_nf:.4g} m) differs from the far field's at "
+                     f"section '{nest.section}' ({h_sec:.4g} m) by {100 * (h_nf - h_sec) / h_sec:+.2g} %: the paddle "
+                     f"moves with the section's velocities over its own depth, so it sends {h_nf / h_sec:.3g} times "
+                     f"the section's volume flux (the lattice can match the depth to d0/2)")
     z_layers = wall_layers_for(nf, h_sec)
     if near_field:
         _check_near_field(scene, t0, t1, z_layers, xs, h_sec, dt_sec, near_factory)

@@ -260,3 +260,15 @@ def test_a_nest_refuses_the_paddles_own_stroke_and_absorber(tmp_path, key, value
     wm[key] = value
     with pytest.raises(ValueError, match=message):
         check_nest(make_scene(near__wavemaker=wm))
+
+
+@pytest.mark.parametrize("h_far, noted", [(H + D0, True), (H + 0.4 * D0, False), (H, False)])
+def test_a_depth_mismatch_at_the_paddle_is_noted(h_far, noted):
+    """Inside the refusal's tolerance (2 d0 or 5 %) the paddle still pushes the section's velocities over its own
+    depth: one spacing more far-field depth (0.32 against 0.30 m) is a 6.3 % flux deficit, said by a note."""
+    scene = make_scene(far__bathymetry=[[0.0, h_far], [20.0, h_far]])
+    notes, *_ = check_nest(scene, near_field=False)
+    hit = [n for n in notes if "differs from the far field's at section 'toe'" in n]
+    assert bool(hit) == noted, notes
+    if noted:
+        assert "-6.3 %" in hit[0] and "sends 0.938 times the section's volume flux" in hit[0]
