@@ -63,6 +63,7 @@ class Gauge:
         self.swl = opt.still_water_level_m
         self.d0 = model.d0
         self.dry = model.opt.domain.z_min_m - self.swl
+        self.attrs = {"x_m": float(self.x), "still_water_level_m": float(self.swl)}  # where, and the level it is from
         self.comment = ("top of the water column: highest non-spray fluid particle within d0 of x, plus d0/2 (spray: "
                         f"n < {SPRAY_FRACTION:g} n0, or a cluster of fewer than {SPRAY_CLUSTER} fluid particles within "
                         f"{LINK_RADIUS:g} d0 of each other); "
@@ -121,6 +122,7 @@ class ColumnGauge:
                              "d0 of x, where the surface gauge reads eta(0)")
         self.weight = self._weight(model)
         self.eta0 = Gauge(opt, model).sample(model)
+        self.attrs = {"x_m": float(self.x), "still_water_level_m": float(opt.still_water_level_m)}
         self.comment = ("eta(0) + (D(t) - D(0))/S, D = d0 sum_j phi((x_j - x)/d0) over the fluid particles (cubic "
                         "B-spline phi, a partition of unity on the lattice): the water column's volume per unit "
                         "length; S = sum of phi over the lattice columns holding fluid at t = 0 "
@@ -167,6 +169,7 @@ class Pressure:
         self.x, self.z = opt.x_m, opt.z_m
         self.d0 = model.d0
         self.radius = opt.radius_m or model.re_n
+        self.attrs = {"x_m": float(self.x), "z_m": float(self.z), "radius_m": float(self.radius)}
         if self.radius < self.d0:
             where = f"probes[{index}] ({opt.name})" if index is not None else f"pressure probe {opt.name}"
             raise ValueError(f"{where}: radius_m = {self.radius:g} m is below the particle spacing d0 = {self.d0:g} m: "

@@ -188,3 +188,14 @@ def test_validate_refuses_a_sensor_smaller_than_the_spacing():
 
     with pytest.raises(ValidationError, match=r"probes\[0\]\.radius_m = 0\.01 m is below particle_spacing_m"):
         _tank([_p("tiny", 0.15, 0.1, radius_m=0.5 * D0)])
+
+
+def test_probes_nc_says_where_each_gauge_and_pressure_probe_is():
+    m = MPSModel(_tank([_p("bed", 0.15, 0.0),
+                        {"kind": "gauge", "name": "g", "x_m": 0.1, "still_water_level_m": H},
+                        {"kind": "gauge", "name": "c", "x_m": 0.12, "still_water_level_m": H, "method": "column"}]))
+    m.step()
+    ds = m.probes_dataset()
+    assert ds["bed"].attrs["x_m"] == 0.15 and ds["bed"].attrs["z_m"] == 0.0 and ds["bed"].attrs["radius_m"] == m.re_n
+    assert ds["g"].attrs["x_m"] == 0.1 and ds["g"].attrs["still_water_level_m"] == H
+    assert ds["c"].attrs["x_m"] == 0.12 and ds["c"].attrs["still_water_level_m"] == H
