@@ -43,9 +43,9 @@ import numpy as np
 
 from . import dispersion, wavemaker
 
-#: stop when the free second harmonic is below this share of the target amplitude H/2 ...
+#: stop when every free harmonic is below this share of the target amplitude H/2 ...
 FREE_TOL = 0.01
-#: ... and the first harmonic within this share of H/2
+#: ... and the mean crest-to-trough height within this share of H
 FIRST_TOL = 0.005
 #: flat-bed runs at most (the first one with the plain source)
 MAX_RUNS = 6
@@ -70,9 +70,9 @@ class Calibration:
     runs: int
     converged: bool
     free_before: float  # the largest free harmonic |C_n| / (H/2) with the plain source
-    free_after: float  # the same in the last run
+    free_after: float  # the same in the run whose source is used (the best; the last when converged)
     first_before: float  # the mean crest-to-trough height over H with the plain source
-    first_after: float  # the same in the last run
+    first_after: float  # the same in the run whose source is used
 
     def note(self) -> str:
         return (f"calibrated in {self.runs} flat-bed runs ({'converged' if self.converged else 'NOT converged'}): "
