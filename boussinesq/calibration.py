@@ -20,11 +20,12 @@ complex secant of its own response, R <- R - (M - target) / G (G = dM/dR from th
 takes G of the first harmonic's phase for all), until every free harmonic is below ``FREE_TOL`` of H/2 and the
 height within ``FIRST_TOL`` of H, at most ``MAX_RUNS`` runs.  A calibration that does not get there uses its best
 run, with a warning, when that is within ``USABLE_FREE`` and ``USABLE_FIRST``; else the run is refused (a wave too
-nonlinear for it: on a flat bed at h = 0.5 m, T = 2 s it converges at Ursell 13 and 20, not at 26).
+nonlinear for it: on a flat bed at h = 0.5 m, T = 2 s it converges at Ursell 13; at 20 the best of six runs
+leaves 0.012 of H/2 in free harmonics and is used with a warning; at 26 it is refused).
 
 Measured (flat bed, heights over 37 gauges from 0.5 to 5 wavelengths beyond the source, plain -> calibrated):
 h = 0.5 m, T = 2 s, H = 0.1 m (Ursell 13): 0.973-1.160 -> 0.992-1.012 of H, 5 runs; H = 0.15 m (20): 0.973-1.341
--> 0.984-1.017, 6 runs (best run within FREE_TOL x 1.2); h = 0.2 m, T = 1.5 s, H = 0.028 m (14): 0.959-1.118 ->
+-> 0.984-1.017, 6 runs (not converged: the best run, free harmonics 0.012 of H/2, used with a warning); h = 0.2 m, T = 1.5 s, H = 0.028 m (14): 0.959-1.118 ->
 0.994-1.006, 5 runs (``tests/validation/test_bous_source_calibration.py`` has the first).
 
 Limits.  The calibration is of the source on a flat bed: the bed under the source (its Gaussian) should be flat.

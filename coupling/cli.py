@@ -166,8 +166,8 @@ SOURCE_URSELL_NOTE = 10.0
 def _source_nonlinearity_notes(far) -> list[str]:
     """A regular source whose wave is too nonlinear for the linear (sinusoidal) source: it sends a free second
     harmonic beside the wave's bound one, and the height beats along the flume (measured on a flat bed, h = 0.5 m,
-    T = 2 s, 2-20 m from the source: Ursell 10.5 -> 0.96-1.11 of the target, 13.2 -> 0.97-1.16, 19.7 -> 0.96-1.34,
-    26.3 -> 1.02-1.57; 5.3 -> 0.99-1.03)."""
+    T = 2 s, 0.5-5 wavelengths from the source, benchmarks/bous_source_nonlinearity.py: Ursell 10.5 -> 0.97-1.11 of
+    the target, 13.2 -> 0.94-1.16, 19.7 -> 0.97-1.34, 26.3 -> 1.01-1.57; 5.3 -> 0.99-1.03)."""
     from coupling.formulas import wavelength
 
     w = far.wavemaker
@@ -180,7 +180,7 @@ def _source_nonlinearity_notes(far) -> list[str]:
         return []
     return [f"far_field.wavemaker: the regular wave's Ursell number H L^2/h^3 at the source is {ursell:.3g} (above "
             f"{SOURCE_URSELL_NOTE:g}): the linear source also sends a free second harmonic, so the height beats along "
-            f"the flume about its target (measured: 0.96-1.11 of it at Ursell 10.5, 0.97-1.16 at 13, 0.96-1.34 at 20; "
+            f"the flume about its target (measured: 0.97-1.11 of it at Ursell 10.5, 0.94-1.16 at 13, 0.97-1.34 at 20; "
             f"README \"The far field\"); wavemaker.cancel_free_harmonic: true calibrates the source to cancel it, else "
             f"judge heights where they are measured, not by height_m"]
 

@@ -474,8 +474,8 @@ def test_validate_notes_an_open_wall_behind_the_source(tmp_path, capsys):
 @pytest.mark.parametrize("height_m, calibrated, noted", [(0.1, False, True), (0.06, False, False), (0.1, True, False)])
 def test_validate_notes_a_regular_source_too_nonlinear_for_its_linear_source(tmp_path, capsys, height_m, calibrated,
                                                                               noted):
-    """h = 0.5 m, T = 2 s: Ursell 13 (H = 0.1 m: the height beats 0.97-1.16 of its target along the flume,
-    benchmarks/bous_source_nonlinearity.py) is noted, 7.9 (H = 0.06 m: 0.97-1.07) is not, nor is a calibrated
+    """h = 0.5 m, T = 2 s: Ursell 13 (H = 0.1 m: the height beats 0.94-1.16 of its target along the flume,
+    benchmarks/bous_source_nonlinearity.py) is noted, 7.9 (H = 0.06 m: 0.98-1.07) is not, nor is a calibrated
     source (cancel_free_harmonic)."""
     far = dict(duration_s=10.0, x_min_m=0.0, x_max_m=60.0, dx_m=0.05, bathymetry=[[0.0, 0.5], [60.0, 0.5]],
                wavemaker=dict(type="regular", x_m=15.0, period_s=2.0, height_m=height_m,
