@@ -188,7 +188,8 @@ def _p1_means(run):
 
 #: P1's mean over [3, 6] at the defaults (Courant 0.4; module docstring), and a guard around it that holds every
 #: setting and resolution measured since 2026-12-18 (0.333-0.381): the 0.2 ... 2 sanity bound above let anything from
-#: 0.36x to 3.6x the experiment through (a test audit, 2026-12-25)
+#: 0.36x to 3.6x the experiment through (a test audit, 2026-12-25).  Since the pressure probe reads the fluid's
+#: field by a linear fit (2026-12-25, mps/probes.Pressure) the same run reads 0.330 (one thread, -n 0)
 P1_MEAN_MEASURED = 0.338
 P1_GUARD = 0.08
 #: the experiment's mean is matched within this share (not an issue target: the issue asks for the comparison to be
