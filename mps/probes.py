@@ -34,7 +34,9 @@ FIRST_SAMPLE = "; the sample at t = 0 precedes the first pressure solve and read
 
 def water(m) -> np.ndarray:
     """Mask of the fluid particles that are not spray (module docstring), at the model's present state; computed
-    once per state (cached by step count and particle count, as probes sample after a step)."""
+    once per state (cached by step count and particle count, as probes sample after a step).  The number density
+    it tests is the step's own (``m.n_now``: at the positions the pressure stage was solved at, r_k), one step
+    behind the positions; the cluster test uses the present positions."""
     key = (m.step_count, m.particles.n)
     cached = getattr(m, "_water_cache", None)
     if cached is not None and cached[0] == key:
