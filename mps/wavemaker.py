@@ -24,8 +24,9 @@ re-reflected.  Two guards keep the corrected paddle inside its room (``max_back_
   lattice column settling by a fraction of d0 is not a wave) and the integration leaks, dX_c/dt = u_c - X_c/tau, so a mean set-up or surge at the face (which the linear
   correction would follow for ever) bleeds back to zero; tau = ``absorption_drift_time_s`` or, by default,
   5 mean periods of the target elevation (its mean zero-up-crossing period), so waves are absorbed and
-  only the slow drift is given back.  The running mean starts at the first reading (the error measured on the
-  water at rest when the model is built, at t = 0: eta_m - eta_target(0)), not at 0: the declared still-water
+  only the slow drift is given back.  The running mean starts at the first reading (the water at rest when the
+  model is built, at t = 0: eta_m, not eta_m - eta_target(0), which is a wave's elevation when the stroke starts
+  inside the wave), not at 0: the declared still-water
   level may differ from the surface the lattice builds in front of the paddle by up to d0/2
   (``_check_still_water_level``), and from 0 the absorber integrated that standing offset for about tau before
   the high-pass had learnt it (0.1 m of water, d0 = 0.01 m, still_water_level_m 0.096: the paddle walked 72.9 mm
@@ -138,10 +139,12 @@ class MovingWall:
             self.vmax = float(np.abs(self.V).max()) if self.V.size else 0.0
             if self.absorb:
                 # the absorber's running mean of the error starts at its first reading, the water at rest at t = 0
-                # (measured eta - eta_target(0)), not at 0: the declared still-water level may be up to d0/2 off the
+                # (its measured eta), not at 0: the declared still-water level may be up to d0/2 off the
                 # surface the lattice builds in front of the paddle (_check_still_water_level), and a mean from 0
                 # fed that standing offset back for about tau (module docstring)
-                self.err_mean = self._measure_eta(P) - float(self.eta_target[0])
+                # only the water's reading: a stroke starting inside the wave (nest.ramp_s = 0, t_start_s > 0) has
+                # eta_target(0) != 0 on water that is still at rest, and that is no standing offset
+                self.err_mean = self._measure_eta(P)
         # the paddle's lattice rows for kernels/paddle_guard.py: per row its face and back columns at rest and
         # its layer (a row's particles share their rest height, so their layer)
         d0 = model.d0

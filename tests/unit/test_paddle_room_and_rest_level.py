@@ -240,6 +240,25 @@ def test_a_still_water_offset_at_the_paddle_does_not_walk_it(tmp_path, swl):
     assert wm.absorption_clipped_steps == 0
 
 
+def test_a_stroke_starting_inside_the_wave_does_not_walk_the_paddle(tmp_path):
+    """nest.ramp_s = 0 with t_start_s > 0: the target's first value is a wave's elevation (5 mm here) while the water
+    is at rest; a perfect face that reads the target from then on must leave the absorber at rest (taking
+    eta_target(0) for a standing offset walked it -91 mm; the session review)."""
+    t = np.linspace(0.0, 12.0, 4801)
+    eta = 0.005 * np.sin(2 * np.pi * t + 0.5 * np.pi)
+    f = _stroke_file(tmp_path / "inside.nc", t, 0 * t, eta=eta, h=0.1)
+    opt = NearField.model_validate(dict(
+        duration_s=10, particle_spacing_m=0.01,
+        domain=dict(x_min_m=-0.3, x_max_m=0.4, z_min_m=0.0, z_max_m=0.3),
+        fluid_regions=[dict(box_m=[0.0, 0.4, 0.0, 0.1])],
+        walls=[dict(box_m=[-0.3, 0.5, -0.06, 0.0]), dict(box_m=[0.4, 0.46, -0.06, 0.3])],
+        wavemaker=dict(region=dict(box_m=[-0.06, 0.0, 0.0, 0.3]), still_water_level_m=0.1, max_back_m=0.2,
+                       max_forward_m=0.03, stroke_file=f, absorption=True)))
+    wm = MPSModel(opt).wavemaker
+    xs, _ = _drive(wm, lambda tl: float(np.interp(tl, t, eta)) if tl > 0 else 0.0, 10000)
+    assert np.abs(xs).max() < 1e-3
+
+
 def test_with_the_declared_level_right_the_absorber_is_unchanged(tmp_path):
     """SWL 0.1 m: the first reading is 0, the running mean starts where it did (0), and the absorber follows the
     recurrence it always did, on a reading that then varies."""
