@@ -99,7 +99,9 @@ def cmd_schema(args: argparse.Namespace) -> int:
 
 
 def _scene_notes(scene) -> list[str]:
-    """The far field's expected numerical damping (:func:`_far_field_notes`), the near field's box faces off the
+    """The far field's expected numerical damping (:func:`_far_field_notes`), a nest's notes
+    (coupling.pipeline.check_nest: a short sponge behind the section, a depth mismatch at the paddle; they had been
+    returned and never printed), the near field's box faces off the
     particle lattice (mps.geometry.lattice_notes), a wall at the domain's edge too thin for the kernel
     (mps.geometry.thin_wall_problem) and a paddle room longer than the flat bed in front of the paddle
     (mps.wavemaker.scene_flat_room) or a room behind it longer than the bed under it (scene_back_room_notes), for
@@ -109,6 +111,10 @@ def _scene_notes(scene) -> list[str]:
     from mps.wavemaker import scene_back_room_notes, scene_flat_room
 
     notes = _far_field_notes(getattr(scene, "far_field", None))
+    if getattr(scene, "nest", None) is not None:  # the nest's own (a short sponge, a depth mismatch at the paddle)
+        check = _optional("coupling.pipeline", "check_nest")
+        if check is not None:
+            notes += check(scene, near_field=False)[0]
     nf = getattr(scene, "near_field", None)
     if not isinstance(nf, NearField):
         return notes

@@ -272,3 +272,19 @@ def test_a_depth_mismatch_at_the_paddle_is_noted(h_far, noted):
     assert bool(hit) == noted, notes
     if noted:
         assert "-6.3 %" in hit[0] and "sends 0.938 times the section's volume flux" in hit[0]
+
+
+def test_validate_prints_the_nests_notes(tmp_path, capsys):
+    """check_nest's notes (a depth mismatch at the paddle, a short sponge) were returned and never printed."""
+    import yaml
+
+    from coupling.cli import main
+
+    d = scene_dict(far__bathymetry=[[0.0, H + D0], [20.0, H + D0]], far__sponges=dict(left=dict(width_m=2.0),
+                                                                                       right=dict(width_m=1.0)))
+    p = tmp_path / "nest.yaml"
+    p.write_text(yaml.safe_dump(d))
+    assert main(["validate", str(p)]) == 0
+    out = capsys.readouterr().out
+    assert "note: nest: the near field's depth at the paddle (0.3 m) differs from the far field's" in out
+    assert "note: far-field right sponge is 1 m" in out
