@@ -43,6 +43,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import dispersion, wavemaker
+from .errors import Diverged
 
 #: stop when every free harmonic is below this share of the target amplitude H/2 ...
 FREE_TOL = 0.01
@@ -53,6 +54,8 @@ MAX_RUNS = 6
 #: a calibration that did not converge is used (with a warning) when its best run is within these; else refused
 USABLE_FREE = 0.03
 USABLE_FIRST = 0.02
+#: a secant step asking any component for more than this many times H/2 is not taken (the best run so far stands)
+MAX_REQUEST = 3.0
 #: a beat length 2 pi / |2 k_1 - k_2| above this many wavelengths is refused (the scene check, beat_wavelengths)
 MAX_BEAT_WAVELENGTHS = 8.0
 #: analysis window in periods (whole periods: the harmonics fall on FFT bins)
@@ -190,7 +193,13 @@ def calibrate_regular(far) -> Calibration:
     for run in range(1, MAX_RUNS + 1):
         m = BoussinesqModel.from_options(scene)
         m.set_source(omegas, np.abs(R), np.angle(R), om)
-        m.run()
+        try:
+            m.run()
+        except Diverged as exc:
+            if not hist_M:
+                raise ValueError(f"wavemaker.cancel_free_harmonic: the calibration's flat-bed run with the plain "
+                                 f"source diverged ({exc})") from None
+            break  # a request the secant overshot to: the best run so far stands (or is refused below)
         M, height = measure(m, xg, om, h, eqs, g, nh)
         if first0 is None:
             first0, free0 = height / H, float(np.max(np.abs(M[1:]))) / a
@@ -214,9 +223,13 @@ def calibrate_regular(far) -> Calibration:
             dM = hist_M[-1][1:] - hist_M[-2][1:]
             moved = np.abs(dR) > 1e-12 * a
             G = np.where(moved, dM / np.where(moved, dR, 1.0), G)
-        R = R - (M - target) / G
+        R_new = R - (M - target) / G
+        if not np.all(np.isfinite(R_new)) or np.max(np.abs(R_new)) > MAX_REQUEST * a:
+            break  # a flat secant (G ~ 0): no sensible next request; the best run so far stands
+        R = R_new
     # the best run (the last one when converged)
-    score = [max(float(np.max(np.abs(M[2:]))) / a / FREE_TOL, abs(M[0].real / H - 1.0) / FIRST_TOL) for M in hist_M]
+    score = [max(float(np.max(np.abs(M[2:]))) / a / USABLE_FREE, abs(M[0].real / H - 1.0) / USABLE_FIRST)
+             for M in hist_M]  # scored as it is accepted below
     best = int(np.argmin(score))
     M = hist_M[best]
     cal = Calibration(omegas, np.abs(hist_R[best]), np.angle(hist_R[best]), run, converged, free0,

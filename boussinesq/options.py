@@ -59,10 +59,11 @@ class RegularWaves(_Strict):
     ramp_s: float = Field(0.0, ge=0, description="tanh-type ramp-up time [s] (0 = none)")
     phase_rad: float = Field(0.0, description="phase of the source signal [rad]")
     cancel_free_harmonic: bool = Field(
-        False, description="calibrate the source on flat-bed runs before the run (a few seconds to a minute): its "
-                           "first harmonic to height_m / 2 and a second component at 2 omega that cancels the free "
-                           "second harmonic a linear source sends beside the wave's bound one, which makes the "
-                           "height beat along the flume (boussinesq/calibration.py; README \"The far field\")")
+        False, description="calibrate the source on 5-6 flat-bed runs when the run starts (not at validate; seconds "
+                           "to minutes, longer with fully_nonlinear or weno5): components at 2 omega (and 3 omega) "
+                           "cancel the free harmonics a linear source sends beside the wave's bound ones, which make "
+                           "the height beat along the flume, and the first harmonic is scaled so that the mean "
+                           "crest-to-trough height is height_m (boussinesq/calibration.py; README \"The far field\")")
 
 
 class IrregularWaves(_Strict):

@@ -57,7 +57,7 @@ def _parts(scene) -> list[str]:
 def cmd_validate(args: argparse.Namespace) -> int:
     try:
         scene, _ = load_scene(args.scene)
-        pre_run_checks(scene, args.scene, build_far=True)  # what run refuses, validate refuses
+        pre_run_checks(scene, args.scene, build_far=True, calibrate=False)  # what run refuses, validate refuses
     except SceneError as exc:
         _err(exc)
         return 2
@@ -336,13 +336,29 @@ def _nest_pipeline(scene_path: str):
     return run_nest
 
 
-def pre_run_checks(scene, scene_path: str, build_far: bool = False):
+def _without_calibration(scene):
+    """The scene with a calibrated far-field source (``cancel_free_harmonic``) built plain: the checks that only
+    build a model to judge it need not run the calibration's flat-bed runs (seconds to minutes; a sweep's members
+    had each been calibrated twice, once here and once in their run)."""
+    far = getattr(scene, "far_field", None)
+    w = getattr(far, "wavemaker", None)
+    if not getattr(w, "cancel_free_harmonic", False):
+        return scene
+    return scene.model_copy(update={"far_field": far.model_copy(
+        update={"wavemaker": w.model_copy(update={"cancel_free_harmonic": False})})})
+
+
+def pre_run_checks(scene, scene_path: str, build_far: bool = False, calibrate: bool = True):
     """The input checks ``run`` makes before it writes anything, for ``validate`` and a sweep's members too:
     a single-part scene's model is built (the solver judges geometry, stroke files, ...); a nest gets the
     pipeline's checks that need no run (``coupling.pipeline.check_nest``: its near-field model is built too, on a
     placeholder stroke in a temporary directory, ``check_near_field``) and, with ``build_far``, its far-field
-    model is built (``run`` leaves that to the pipeline).  Returns (model or None, label, nest pipeline or
-    None); bad input raises SceneError ``"<scene_path>: <key>: <problem>"``."""
+    model is built (``run`` leaves that to the pipeline).  ``calibrate=False`` (validate, a sweep's members) builds a
+    calibrated far-field source plain (:func:`_without_calibration`): the model is only judged, and the run
+    calibrates.  Returns (model or None, label, nest pipeline or None); bad input raises SceneError
+    ``"<scene_path>: <key>: <problem>"``."""
+    if not calibrate:
+        scene = _without_calibration(scene)
     if scene.nest is None:
         model, label = _build_single(scene, scene_path)
         return model, label, None

@@ -1240,7 +1240,8 @@ def pool(analyses: list[RunAnalysis], n_boot: int = 2000, seed: int = 0) -> list
     """Per counter, the members pooled as one long record: q = sum of the members' window volumes / sum of their
     window lengths; 95 % interval by a bootstrap over all members' waves (each wave a (volume, length) pair, q* =
     sum v* / sum T*); incident waves pooled by energy: Hm0 = sqrt(sum w Hm0_i^2 / sum w), T_m-1,0 = sum w Hm0_i^2
-    T_i / sum w Hm0_i^2 (w = window length; for regular waves plain means of H and T), and the formulas evaluated
+    T_i / sum w Hm0_i^2 (w = each member's q window length t_end - t_skip; for regular waves the w-weighted means
+    of H and T), and the formulas evaluated
     at these.  Raises ValueError when the members differ in structure (counters, toe depth, freeboard): pool
     realisations (seeds, dt), not designs."""
     first = analyses[0]

@@ -126,7 +126,7 @@ def members(scene_path: str, vary: list[str]) -> tuple[list[str], list[dict[str,
         except ValueError as exc:
             raise SceneError(f"{where}: {exc}") from None
         member, member_json = validate_scene(tree, where)
-        pre_run_checks(member, where, build_far=True)  # and what run refuses beyond the schema
+        pre_run_checks(member, where, build_far=True, calibrate=False)  # and what run refuses beyond the schema
         combos.append(combo)
         texts.append(resolved_yaml(member_json, source=Path(scene_path).resolve()))
     return keys, combos, texts

@@ -71,3 +71,46 @@ def test_the_beat_length_in_wavelengths():
     k2 = dispersion.k_model(2 * om, 0.5, "nwogu", 9.81)
     assert calibration.beat_wavelengths(om, 0.5, "nwogu", 9.81) == pytest.approx(k1 / abs(2 * k1 - k2))
     assert 1.0 < calibration.beat_wavelengths(om, 0.5, "nwogu", 9.81) < 2.0  # kh = 0.75: 1.5
+
+
+def test_validate_and_a_sweeps_members_do_not_calibrate(tmp_path, monkeypatch, capsys):
+    """The calibration's flat-bed runs take seconds to minutes: validate and a sweep's member checks build the
+    model plain (each sweep member had been calibrated twice, at its check and in its run); run calibrates."""
+    import yaml
+
+    from boussinesq import calibration as cal
+    from coupling.cli import main, pre_run_checks
+    from coupling.scene import load_scene
+
+    calls = []
+    monkeypatch.setattr(cal, "calibrate_regular", lambda far: calls.append(far) or (_ for _ in ()).throw(
+        RuntimeError("calibrated")))
+    scene = dict(name="c", far_field=dict(duration_s=1.0, x_min_m=-30.0, x_max_m=40.0, dx_m=0.05,
+                                          bathymetry=[[-30.0, 0.5], [40.0, 0.5]],
+                                          wavemaker=dict(type="regular", x_m=0.0, period_s=2.0, height_m=0.05,
+                                                         cancel_free_harmonic=True),
+                                          sponges=dict(left=dict(width_m=8.0), right=dict(width_m=8.0))))
+    p = tmp_path / "c.yaml"
+    p.write_text(yaml.safe_dump(scene))
+    assert main(["validate", str(p)]) == 0
+    s, _ = load_scene(str(p))
+    model, _, _ = pre_run_checks(s, str(p), calibrate=False)
+    assert calls == [] and model.calibration is None
+    with pytest.raises(RuntimeError, match="calibrated"):  # the run's own build calibrates
+        pre_run_checks(s, str(p))
+    assert len(calls) == 1
+
+
+def test_a_calibration_run_that_diverges_is_refused_not_a_crash(monkeypatch):
+    """A Diverged (a RuntimeError) from a flat-bed run had escaped the ValueError paths as a traceback about a run
+    the user never asked for."""
+    from boussinesq.errors import Diverged
+    from boussinesq.model import BoussinesqModel
+
+    def blow_up(self, t_end=None):
+        raise Diverged("far field: non-finite eta at t = 1.0 s")
+
+    monkeypatch.setattr(BoussinesqModel, "run", blow_up)
+    with pytest.raises(ValueError, match="wavemaker.cancel_free_harmonic: the calibration's flat-bed run with the "
+                                         "plain source diverged"):
+        calibration.calibrate_regular(far())
