@@ -103,7 +103,8 @@ class ColumnGauge:
     layer packs.  It counts spray and overhanging water as part of the column (use the surface gauge where waves
     break), needs water under x at t = 0 (within d0 of x, where the surface gauge finds eta(0)), and takes the
     columns that are dry at t = 0 as walls: water arriving there later (a gauge at a shoreline) is over-weighted
-    by 1/S."""
+    by 1/S; S is also fixed at t = 0 within 2 d0 of a moving paddle's face, whose columns the paddle opens and
+    closes (keep column gauges more than 2 d0 + the stroke from it)."""
 
     units = "m"
     long_name = "free-surface elevation above still water (water-column volume)"
