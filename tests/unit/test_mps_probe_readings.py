@@ -159,7 +159,7 @@ def test_radius_below_d0_is_refused():
 
 @pytest.mark.parametrize("x", [W - 0.5 * D0, W - 0.25 * D0, 0.5 * D0, 0.25 * D0, 0.5 * W, W - 1.3 * D0])
 def test_column_gauge_by_a_face_reads_a_level_drop_of_d0(x):
-    """/tmp/rev_probes/colgauge.py: the top fluid row turned to wall, the level is d0 lower everywhere."""
+    """The probe review's case: the top fluid row turned to wall, the level is d0 lower everywhere."""
     m = MPSModel(_tank([{"kind": "gauge", "name": "c", "x_m": x, "still_water_level_m": H, "method": "column"}]))
     assert m.probes[0].sample(m) == pytest.approx(0.0, abs=1e-12)
     P = m.particles

@@ -18,11 +18,10 @@ import xarray as xr
 
 from coupling.errors import SceneError
 from coupling.pipeline import run_nest
-from coupling.scene import Scene
-from coupling.stroke import linear_section
 from mps.model import MPSModel
 from mps.options import NearField
 from mps.wavemaker import absorption_velocity, scene_flat_room
+from test_coupling_pipeline import FakeFar, FakeNear, make_scene
 
 G = 9.81
 
@@ -40,14 +39,14 @@ def _stroke_file(path, t, X, eta=None, h=None):
 
 
 def _retreat(tmp_path, depth_m, name="back.nc"):
-    """/tmp/rev_stroke/back_run.py's stroke: a cosine retreat to -depth_m over 1.5 s, then held (2 s)."""
+    """The coupler review's stroke: a cosine retreat to -depth_m over 1.5 s, then held (2 s)."""
     t = np.linspace(0, 2.0, 2001)
     X = np.where(t < 1.5, -depth_m * 0.5 * (1 - np.cos(np.pi * t / 1.5)), -depth_m)
     return _stroke_file(tmp_path / name, t, X)
 
 
 def _back_scene(stroke_file=None, bed_x0=-0.06, max_back_m=0.2, duration_s=0.05, **wavemaker):
-    """/tmp/rev_stroke/back.py's scene: the bed ends at x = -0.055 m (its last particle), 5 cm behind the paddle's
+    """The coupler review's scene: the bed ends at x = -0.055 m (its last particle), 5 cm behind the paddle's
     face (its front particles at -0.005 m), and the paddle is given max_back_m = 0.2 m."""
     return NearField.model_validate(dict(
         duration_s=duration_s, particle_spacing_m=0.01,
@@ -70,7 +69,7 @@ def test_the_room_behind_the_paddle_is_the_bed_under_it():
 
 
 def test_a_stroke_past_the_end_of_the_bed_is_refused(tmp_path):
-    """back.py / back_run.py: a 0.15 m retreat fits max_back_m = 0.2 but the bed goes on 0.05 m behind the face;
+    """The coupler review's case: a 0.15 m retreat fits max_back_m = 0.2 but the bed goes on 0.05 m behind the face;
     it was accepted and the run stopped with 'fluid particle(s) escaped the domain'."""
     opt = _back_scene(_retreat(tmp_path, 0.15))
     with pytest.raises(ValueError) as e:
@@ -133,54 +132,11 @@ def test_a_room_longer_than_the_bed_behind_the_paddle_is_noted():
     assert scene_back_room_notes(_back_scene(bed_x0=-0.3)) == []
 
 
-# the nest, with small fakes (as tests/unit/test_coupling_pipeline.py): the real coupler and checks run
-H, T, AMP, D0 = 0.3, 1.2, 0.01, 0.02
-
-
-class _FakeFar:
-    def __init__(self, far, scene_json):
-        self.opt, self.t, self.t_end, self.step_count, self.snapshot_interval = far, 0.0, far.duration_s, 0, None
-
-    def step(self):
-        self.t += 0.02
-        self.step_count += 1
-        return 0.02
-
-    def status(self):
-        return ""
-
-    def outputs(self):
-        s = self.opt.sections[0]
-        t = np.arange(self.step_count + 1) * 0.02
-        return {"sections.nc": linear_section(H, [AMP], [T], t=t, x=s.x_m, name=s.name)}
-
-    def snapshot(self):
-        return None
-
-    def vtk_points(self):
-        return None
-
-
-class _FakeNear(_FakeFar):
-    def __init__(self, nf):
-        self.opt, self.t, self.t_end, self.step_count, self.snapshot_interval = nf, 0.0, nf.duration_s, 0, None
-
-    def outputs(self):
-        return {}
-
-
+# the nest, with tests/unit/test_coupling_pipeline.py's fakes and scene: the real coupler and checks run
 def _nest_scene(bed_x0):
-    far = dict(duration_s=20.0, x_min_m=0.0, x_max_m=20.0, dx_m=0.05, bathymetry=[[0.0, H], [20.0, H]],
-               wavemaker=dict(type="regular", x_m=3.0, period_s=T, height_m=2 * AMP),
-               sponges=dict(left=dict(width_m=2.0), right=dict(width_m=4.0)), sections=[dict(name="toe", x_m=14.0)])
-    near = dict(duration_s=6.0, particle_spacing_m=D0,
-                domain=dict(x_min_m=-0.3, x_max_m=2.1, z_min_m=-0.1, z_max_m=0.6),
-                fluid_regions=[dict(box_m=[0.0, 2.0, 0.0, H])],
-                walls=[dict(box_m=[bed_x0, 2.1, -0.1, 0.0]), dict(box_m=[2.0, 2.1, 0.0, 0.45])],
-                wavemaker=dict(region=dict(box_m=[-0.1, 0.0, 0.0, 0.45]), still_water_level_m=H,
-                               max_back_m=0.2, max_forward_m=0.2))
-    nest = dict(section="toe", wavemaker="flexible", t_start_s=4.0, ramp_s=2 * T, absorption=True)
-    return Scene.model_validate(dict(name="nest_back", far_field=far, near_field=near, nest=nest))
+    """test_coupling_pipeline's nest with its bed starting at x = bed_x0."""
+    walls = [dict(box_m=[bed_x0, 2.1, -0.1, 0.0]), dict(box_m=[2.0, 2.1, 0.0, 0.45])]
+    return make_scene(near__walls=walls)
 
 
 def test_the_nest_refuses_a_stroke_past_the_bed_before_writing_it(tmp_path):
@@ -189,7 +145,7 @@ def test_the_nest_refuses_a_stroke_past_the_bed_before_writing_it(tmp_path):
     ok, short = _nest_scene(-0.3), _nest_scene(-0.02)  # bed on 0.28 m behind the face (-0.01 m); none
     assert scene_back_room(ok.near_field) == pytest.approx(0.28)
     assert scene_back_room(short.near_field) == pytest.approx(0.0)
-    run = dict(progress=False, scene_path="nest.yaml", far_factory=_FakeFar, near_factory=_FakeNear)
+    run = dict(progress=False, scene_path="nest.yaml", far_factory=FakeFar, near_factory=FakeNear)
     run_nest(ok, tmp_path / "ok", ok.model_dump_json(), **run)
     assert (tmp_path / "ok" / "stroke.nc").is_file()
     with pytest.raises(SceneError) as e:
@@ -203,7 +159,7 @@ def test_the_nest_refuses_a_stroke_past_the_bed_before_writing_it(tmp_path):
 # ------------------------------------------------------------------ D2: a still-water offset at the paddle
 
 def _settle_model(tmp_path, swl):
-    """/tmp/rev_stroke/settle.py's scene: 0.1 m of water at rest, a paddle that only absorbs (tau = 5 s)."""
+    """The coupler review's rest-level scene: 0.1 m of water at rest, a paddle that only absorbs (tau = 5 s)."""
     t = np.linspace(0.0, 12.0, 2401)
     f = _stroke_file(tmp_path / f"still_{swl}.nc", t, 0 * t, eta=1e-6 * np.sin(2 * np.pi * t), h=0.1)
     opt = NearField.model_validate(dict(
@@ -229,7 +185,7 @@ def _drive(wm, reading, n, dt=1e-3):
 
 @pytest.mark.parametrize("swl", [0.096, 0.104])
 def test_a_still_water_offset_at_the_paddle_does_not_walk_it(tmp_path, swl):
-    """settle.py: water at rest reads e0 = 0.1 - swl (+-4 mm, within the d0/2 allowed) for 10 s = 2 tau; the
+    """Water at rest reads e0 = 0.1 - swl (+-4 mm, within the d0/2 allowed) for 10 s = 2 tau; the
     absorber had walked -72.9 mm (swl 0.096, at t = tau) and +30 mm (0.104, clipped to max_forward_m)."""
     m = _settle_model(tmp_path, swl)
     wm = m.wavemaker
