@@ -20,7 +20,7 @@ import argparse
 
 import numpy as np
 
-from boussinesq import dispersion
+from boussinesq import calibration, dispersion
 from boussinesq.model import BoussinesqModel
 from boussinesq.options import FarField
 from coupling.formulas import wavenumber
@@ -66,7 +66,7 @@ def measure(height_m: float, h: float, T: float, dx: float, calibrated: bool) ->
     (bound, free), *_ = np.linalg.lstsq(A, F[:, 12], rcond=None)
     a = 0.5 * height_m
     s = np.tanh(k1 * h)
-    return {"H": height_m, "ursell": height_m * _wavelength(h, T) ** 2 / h ** 3, "kh": k1 * h,
+    return {"H": height_m, "ursell": calibration.ursell(height_m, 2 * np.pi / T, h, "nwogu", 9.81), "kh": k1 * h,
             "h_min": heights.min() / height_m, "h_mean": heights.mean() / height_m,
             "h_max": heights.max() / height_m, "a1": np.abs(F[:, 6]).mean() / a, "bound": abs(bound) / a,
             "free": abs(free) / a, "stokes": k1 * a * (3 - s ** 2) / (4 * s ** 3),

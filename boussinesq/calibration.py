@@ -186,9 +186,8 @@ def calibrate_regular(far) -> Calibration:
     scene, xg = flat_bed_scene(far, h, nh)
     R = np.zeros(nh, complex)
     R[0] = a * np.exp(1j * w.phase_rad)  # the plain source
-    hist_R, hist_M = [], []
+    runs = []  # per run: (request R, response M, mean height / H, largest free harmonic / (H/2))
     G = None
-    first0 = free0 = None
     converged = False
     for run in range(1, MAX_RUNS + 1):
         m = BoussinesqModel.from_options(scene)
@@ -196,44 +195,37 @@ def calibrate_regular(far) -> Calibration:
         try:
             m.run()
         except Diverged as exc:
-            if not hist_M:
+            if not runs:
                 raise ValueError(f"wavemaker.cancel_free_harmonic: the calibration's flat-bed run with the plain "
                                  f"source diverged ({exc})") from None
             break  # a request the secant overshot to: the best run so far stands (or is refused below)
         M, height = measure(m, xg, om, h, eqs, g, nh)
-        if first0 is None:
-            first0, free0 = height / H, float(np.max(np.abs(M[1:]))) / a
-        # the first harmonic's target: the wave's crest-to-trough height H at the plain source's phase
-        target = np.zeros(nh, complex)
-        target[0] = M[0] * H / height
-        hist_R.append(R.copy())
-        hist_M.append(np.concatenate([[height], M]))
-        free = float(np.max(np.abs(M[1:]))) / a
-        if free < FREE_TOL and abs(height / H - 1.0) < FIRST_TOL:
+        runs.append((R.copy(), M, height / H, float(np.max(np.abs(M[1:]))) / a))
+        if runs[-1][3] < FREE_TOL and abs(runs[-1][2] - 1.0) < FIRST_TOL:
             converged = True
             break
         if run == MAX_RUNS:
             break
+        # the first harmonic's target: the wave's crest-to-trough height H at the plain source's phase
+        target = np.zeros(nh, complex)
+        target[0] = M[0] * H / height
         if G is None:  # the source's own phase convention, taken from the first harmonic
             g1 = M[0] / R[0]
             G = np.full(nh, g1 / abs(g1))
             G[0] = g1
         else:
-            dR = hist_R[-1] - hist_R[-2]
-            dM = hist_M[-1][1:] - hist_M[-2][1:]
+            dR = runs[-1][0] - runs[-2][0]
+            dM = runs[-1][1] - runs[-2][1]
             moved = np.abs(dR) > 1e-12 * a
             G = np.where(moved, dM / np.where(moved, dR, 1.0), G)
         R_new = R - (M - target) / G
         if not np.all(np.isfinite(R_new)) or np.max(np.abs(R_new)) > MAX_REQUEST * a:
             break  # a flat secant (G ~ 0): no sensible next request; the best run so far stands
         R = R_new
-    # the best run (the last one when converged)
-    score = [max(float(np.max(np.abs(M[2:]))) / a / USABLE_FREE, abs(M[0].real / H - 1.0) / USABLE_FIRST)
-             for M in hist_M]  # scored as it is accepted below
-    best = int(np.argmin(score))
-    M = hist_M[best]
-    cal = Calibration(omegas, np.abs(hist_R[best]), np.angle(hist_R[best]), run, converged, free0,
-                      float(np.max(np.abs(M[2:]))) / a, first0, float(M[0].real) / H)
+    # the best run (the last one when converged), scored as it is accepted below
+    best = min(runs, key=lambda r: max(r[3] / USABLE_FREE, abs(r[2] - 1.0) / USABLE_FIRST))
+    cal = Calibration(omegas, np.abs(best[0]), np.angle(best[0]), run, converged, runs[0][3], best[3], runs[0][2],
+                      best[2])
     if not converged:
         usable = cal.free_after < USABLE_FREE and abs(cal.first_after - 1.0) < USABLE_FIRST
         if not usable:

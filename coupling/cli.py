@@ -31,6 +31,7 @@ import argparse
 import importlib
 import inspect
 import json
+import math
 import shutil
 import sys
 import warnings
@@ -164,8 +165,8 @@ def _far_field_notes(far) -> list[str]:
     return notes + _source_nonlinearity_notes(far) + _damping_notes(far)
 
 
-#: validate notes a regular far-field source above this Ursell number H L^2 / h^3 (L: linear wavelength at the
-#: source's depth h): the height then beats along the flume by more than ~5 % (benchmarks/bous_source_nonlinearity.py)
+#: validate notes a regular far-field source above this Ursell number H L^2 / h^3 (L: the model's wavelength at the
+#: source's depth h, boussinesq.calibration.ursell): the height then beats along the flume by more than ~5 % (benchmarks/bous_source_nonlinearity.py)
 SOURCE_URSELL_NOTE = 10.0
 
 
@@ -174,14 +175,13 @@ def _source_nonlinearity_notes(far) -> list[str]:
     harmonic beside the wave's bound one, and the height beats along the flume (measured on a flat bed, h = 0.5 m,
     T = 2 s, 0.5-5 wavelengths from the source, benchmarks/bous_source_nonlinearity.py: Ursell 10.5 -> 0.97-1.11 of
     the target, 13.2 -> 0.94-1.16, 19.7 -> 0.97-1.34, 26.3 -> 1.01-1.57; 5.3 -> 0.99-1.03)."""
-    from coupling.formulas import wavelength
+    from boussinesq.calibration import ursell as ursell_number
 
     w = far.wavemaker
     if getattr(w, "type", None) != "regular" or w.cancel_free_harmonic:
         return []
-    h = float(far.depth_at(w.x_m))
-    L = float(wavelength(w.period_s, h, far.gravity_m_s2))
-    ursell = w.height_m * L ** 2 / h ** 3
+    ursell = ursell_number(w.height_m, 2 * math.pi / w.period_s, float(far.depth_at(w.x_m)), far.equations,
+                           far.gravity_m_s2)
     if ursell <= SOURCE_URSELL_NOTE:
         return []
     return [f"far_field.wavemaker: the regular wave's Ursell number H L^2/h^3 at the source is {ursell:.3g} (above "

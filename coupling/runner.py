@@ -191,9 +191,9 @@ class _LogProgress:
     returns, which a log file keeps as one ever-growing line, so here a plain line (simulated time, share done,
     elapsed, ETA, the last figures) is printed every ``LOG_PROGRESS_INTERVAL_S`` of wall time and at the end."""
 
-    def __init__(self, total: float, desc: str, file=None, interval_s: float | None = None):
-        self.total, self.desc, self.file = float(total), desc, file
-        self.interval_s = float(LOG_PROGRESS_INTERVAL_S if interval_s is None else interval_s)
+    def __init__(self, total: float, desc: str):
+        self.total, self.desc = float(total), desc
+        self.interval_s = float(LOG_PROGRESS_INTERVAL_S)
         self.n, self.postfix = 0.0, ""
         self.start = self.last = _time.perf_counter()
 
@@ -214,7 +214,7 @@ class _LogProgress:
         eta_s = tqdm.format_interval(eta) if math.isfinite(eta) else "?"
         print(f"{self.desc}: {self.n:.4g}/{self.total:.4g} s ({100.0 * share:.0f} %), elapsed "
               f"{tqdm.format_interval(elapsed)}, ETA {eta_s}" + (f", {self.postfix}" if self.postfix else ""),
-              file=self.file or sys.stderr, flush=True)
+              file=sys.stderr, flush=True)
 
     def close(self) -> None:
         self._line()
